@@ -50,6 +50,9 @@ def coarse_copy(study_path: Path, directory: Path) -> Path:
             analysis[key] = analysis[key][-2:]
     for parameter in analysis.get("parameters", []):
         parameter["values"] = parameter.get("values", [])[-2:] or None
+    if analysis.get("kind") == "sizing":      # one quick driver, the variables as written
+        analysis.update(drivers=analysis["drivers"][:1], deformed_drivers=[],
+                        max_iterations=8, basis_updates=1, n_speeds=12)
     study.setdefault("executor", {})["workers"] = 1
     path = directory / study_path.name
     path.write_text(yaml.safe_dump(study, sort_keys=False))
@@ -62,7 +65,9 @@ def test_every_study_of_the_repository_runs(name, tmp_path, capsys):
     out = tmp_path / "out"
     assert main(["run", str(path), "--out", str(out)]) == 0, capsys.readouterr().err
     table = pd.read_csv(out / "results.csv")
-    assert len(table) >= 1 and set(table.status) <= {"ok", "no_flutter", "diverged"}
+    # a sizing cut down to eight iterations on six modes may end short of its target
+    assert len(table) >= 1 and set(table.status) <= {"ok", "no_flutter", "diverged",
+                                                     "infeasible"}
     assert (out / "report.html").exists() and (out / "report.md").exists()
     assert (out / "results.parquet").exists()
 
@@ -321,3 +326,63 @@ def test_parameter_paths_select_by_name_position_and_every_entry():
         apply_overrides(data, {"structure.units.tail.spar.height_m": 0.01})
     with pytest.raises(OverrideError, match="group of fields"):
         apply_overrides(data, {"structure.units.fin.spar": 0.01})
+
+
+def test_a_calibration_target_can_be_measured_on_another_configuration(tmp_path, capsys):
+    """Table 3's first row is measured with the elevator hinge free: a target with a
+    `configuration` is matched on the spectrum of the model so changed, the others on the
+    model itself."""
+    from test_structure_file import SMALL
+    from tdesign.structure.modes import modal_analysis
+    from tdesign.study.model_file import load_model, model_from_data
+    from tdesign.study.overrides import apply_overrides
+
+    free = {"structure.hinges.rudder.attachments[1].actuator_stiffness_nmprad": 0.0}
+    model_path = tmp_path / "small.yaml"
+    model_path.write_text(SMALL)
+
+    def first(path_or_data, description):
+        structure = (load_model(path_or_data).structure if isinstance(path_or_data, Path)
+                     else model_from_data(path_or_data, "x").structure)
+        modes = modal_analysis(structure, 6)
+        return float([f for f, l in zip(modes.frequencies_hz, modes.labels)
+                      if l.description == description][0])
+
+    from tdesign.study.yaml_io import YamlDocument
+
+    data = YamlDocument(model_path).data
+    free_bending = first(apply_overrides(data, free), "bending of fin")
+    study = {"name": "calibrate_free", "model": str(model_path), "analysis": {
+        "kind": "calibration", "n_modes": 6,
+        "frequencies": [{"symmetry": "antisymmetric", "description": "bending of fin",
+                         "frequency_hz": 1.2 * free_bending, "configuration": free}],
+        "parameters": [{"path": "structure.units.fin.spar.height_m", "min": 0.005,
+                        "max": 0.03}]}}
+    path = tmp_path / "calibration.yaml"
+    path.write_text(yaml.safe_dump(study, sort_keys=False))
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out)]) == 0, capsys.readouterr().err
+    calibrated = YamlDocument(out / "calibrated_model.yaml").data
+    assert first(apply_overrides(calibrated, free), "bending of fin") == pytest.approx(
+        1.2 * free_bending, rel=1e-4)
+    with_actuator = first(out / "calibrated_model.yaml", "bending of fin")
+    assert with_actuator != pytest.approx(1.2 * free_bending, rel=1e-4)
+    # a configuration path is checked like any other
+    study["analysis"]["frequencies"][0]["configuration"] = {"structure.units.nose.mass": 1.0}
+    path.write_text(yaml.safe_dump(study, sort_keys=False))
+    assert main(["validate", str(path)]) == 2
+    assert "analysis.frequencies[0].configuration" in capsys.readouterr().err
+
+
+def test_control_twist_and_control_rotation_are_told_apart():
+    """Table 3: elevator torsion between its attachments vs rotation on its actuator."""
+    from tdesign.structure.modes import modal_analysis
+    from tdesign.study.model_file import load_model
+
+    modes = modal_analysis(load_model(MODEL).structure, 40)
+    descriptions = {label.description for label in modes.labels}
+    assert {"rotation of elevator", "torsion of elevator"} <= descriptions
+    for i, label in enumerate(modes.labels):     # the label is the largest energy share
+        shares = {d: modes.share(d)[i] for d in modes.energy_shares}
+        assert max(shares, key=shares.get) == label.description
+        assert sum(shares.values()) == pytest.approx(1.0)

@@ -85,6 +85,8 @@ structure:
         - {node: 6, mass_kg: 0.05, cg_offset_m: [-0.0864, 0, 0], inertia_kgm2: [4.16667e-05, 0.0001944, 0.000236067]}
         - {node: 7, mass_kg: 0.05, cg_offset_m: [-0.0816, 0, 0], inertia_kgm2: [4.16667e-05, 0.0001734, 0.000215067]}
         - {node: 8, mass_kg: 0.025, cg_offset_m: [-0.0768, 0, 0], inertia_kgm2: [5.20833e-06, 7.68e-05, 8.20083e-05]}
+      balance_masses:   # none fitted (mass 0): a place for the sizing to add one
+        - {node: 6, mass_kg: 0.0, arm_m: 0.06}
     - name: stabilizer
       surface: stabilizer
       mirror: true
@@ -125,6 +127,8 @@ structure:
         - {node: 8, mass_kg: 0.04, cg_offset_m: [-0.03696, 0, 0], inertia_kgm2: [4.03333e-05, 6.87925e-05, 2.84592e-05]}
         - {node: 9, mass_kg: 0.04, cg_offset_m: [-0.03333, 0, 0], inertia_kgm2: [4.03333e-05, 6.34769e-05, 2.31435e-05]}
         - {node: 10, mass_kg: 0.02, cg_offset_m: [-0.0297, 0, 0], inertia_kgm2: [5.04167e-06, 1.42301e-05, 9.18844e-06]}
+      balance_masses:   # none fitted (mass 0): a place for the sizing to add one
+        - {node: 9, mass_kg: 0.0, arm_m: 0.05}
   joints:
     - {unit: stabilizer, node: 0, parent: fin, parent_node: 10}   # clamped at the setting pivot
   hinges:

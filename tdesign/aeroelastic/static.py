@@ -159,6 +159,20 @@ def divergence_speed(stiffness: np.ndarray, cq_unit: np.ndarray, density: float)
     return float(1.0 / np.sqrt(density * real.max()))
 
 
+def displaced_base(model: AeroelasticModel, condition: FlightCondition, linearization: str,
+                   assembly: Assembly, reference: LinearisationBase,
+                   displacement: np.ndarray) -> LinearisationBase:
+    """Linearisation base on the lattice rebuilt at nodal ``displacement`` (n_dof,), the
+    ownership of the undeformed ``reference`` kept (finite rotations through rigid links)."""
+    if not np.any(displacement):
+        return reference
+    lattice = reference.coupling.deformed_lattice(reference.state.lattice, assembly,
+                                                  displacement)
+    moved = assembly.positions + displacement.reshape(-1, 6)[:, :3]
+    return linearisation_base(model, condition, linearization, assembly, lattice,
+                              reference.coupling, moved)
+
+
 def _solve(model: AeroelasticModel, condition: FlightCondition, assembly: Assembly,
            motions: np.ndarray, stiffness: np.ndarray, method: str, linearization: str,
            tolerance: float, max_iterations: int, initial: np.ndarray | None,
@@ -169,14 +183,8 @@ def _solve(model: AeroelasticModel, condition: FlightCondition, assembly: Assemb
 
     def evaluate(q: np.ndarray):
         """Base and residual ``C0(q) - K q`` on the lattice rebuilt at ``q``."""
-        base = reference
-        if np.any(q):
-            displacement = motions @ q
-            lattice = reference.coupling.deformed_lattice(reference.state.lattice, assembly,
-                                                          displacement)
-            moved = assembly.positions + displacement.reshape(-1, 6)[:, :3]
-            base = linearisation_base(model, condition, linearization, assembly, lattice,
-                                      reference.coupling, moved)
+        base = displaced_base(model, condition, linearization, assembly, reference,
+                              motions @ q)
         # Lagrangian: the virtual displacements are taken at the reference points
         force = pressure * (reference_work.T @ base.state.segment_forces.reshape(-1))
         return base, force - stiffness @ q

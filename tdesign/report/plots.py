@@ -163,3 +163,69 @@ def static_figure(table: pd.DataFrame, records: dict) -> Figure:
         if axes.lines:
             axes.legend(fontsize=7)
     return figure
+
+
+def sizing_history_figure(history: pd.DataFrame) -> Figure:
+    """Mass and constraint violation against evaluated design, one curve per sizing run.
+
+    ``history``: rows with ``run``, ``evaluation``, ``mass_kg``, ``violation``.
+    """
+    figure, (mass_axes, violation_axes) = plt.subplots(1, 2, figsize=(10, 4),
+                                                       layout="constrained")
+    for run, group in history.groupby("run"):
+        mass_axes.plot(group["evaluation"], group["mass_kg"], marker=".", label=run)
+        violation_axes.semilogy(group["evaluation"], group["violation"].clip(lower=1e-8),
+                                marker=".", label=run)
+    mass_axes.set(xlabel="design evaluated", ylabel="total mass [kg]", title="mass")
+    violation_axes.set(xlabel="design evaluated", ylabel="max(0, 1 - V/V_req)",
+                       title="constraint violation (1e-8 = met)")
+    for axes in (mass_axes, violation_axes):
+        axes.grid(True, alpha=0.3)
+        axes.legend(fontsize=8)
+    return figure
+
+
+def sizing_boundary_figure(constraints: pd.DataFrame) -> Figure:
+    """Critical speed over the envelope: baseline against each run's optimum, the requirement.
+
+    ``constraints``: rows with ``run``, ``alpha_deg``, ``phi_st_deg``, ``baseline_speed_mps``,
+    ``optimum_speed_mps``, ``required_speed_mps``.
+    """
+    settings = sorted(constraints["phi_st_deg"].unique())
+    figure, axes_list = plt.subplots(1, len(settings), figsize=(4.2 * len(settings), 4),
+                                     layout="constrained", squeeze=False, sharey=True)
+    for axes, phi in zip(axes_list[0], settings):
+        at = constraints[constraints["phi_st_deg"] == phi]
+        first = at[at["run"] == at["run"].iloc[0]].sort_values("alpha_deg")
+        axes.plot(first["alpha_deg"], first["baseline_speed_mps"], "k--", marker="s",
+                  label="baseline")
+        for run, group in at.groupby("run"):
+            group = group.sort_values("alpha_deg")
+            axes.plot(group["alpha_deg"], group["optimum_speed_mps"], marker="o", label=run)
+        axes.axhline(float(at["required_speed_mps"].iloc[0]), color="r", linewidth=1,
+                     label="required")
+        axes.set(xlabel="alpha [deg]", title=f"phi_st = {phi:g} deg")
+        axes.grid(True, alpha=0.3)
+    axes_list[0][0].set_ylabel("critical speed [m/s]")
+    axes_list[0][-1].legend(fontsize=7)
+    return figure
+
+
+def mass_breakdown_figure(breakdown: pd.DataFrame) -> Figure:
+    """Stacked mass by category for the baseline and each optimum.
+
+    ``breakdown``: rows with ``run``, ``unit`` and ``*_kg`` categories.
+    """
+    categories = [c for c in breakdown.columns if c.endswith("_kg") and c != "total_kg"]
+    totals = breakdown.groupby("run", sort=False)[categories].sum()
+    figure, axes = plt.subplots(figsize=(max(5.0, 1.4 * len(totals) + 2), 4),
+                                layout="constrained")
+    bottom = None
+    for category in categories:
+        values = totals[category].to_numpy()
+        axes.bar(totals.index, values, bottom=bottom, label=category.removesuffix("_kg"))
+        bottom = values if bottom is None else bottom + values
+    axes.set(ylabel="mass [kg]", title="mass breakdown")
+    axes.tick_params(axis="x", labelrotation=20)
+    axes.legend(fontsize=8)
+    return figure

@@ -14,7 +14,8 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from .plots import envelope_figures, polar_figure, static_figure, sweep_figure, vg_figure
+from .plots import (envelope_figures, mass_breakdown_figure, polar_figure, sizing_boundary_figure,
+                    sizing_history_figure, static_figure, sweep_figure, vg_figure)
 
 
 def _records(out: Path) -> dict[str, dict]:
@@ -91,6 +92,67 @@ def _reference_lines(reference: dict | None, table: pd.DataFrame) -> list[str]:
     return lines
 
 
+def _sizing_section(out: Path, save) -> tuple[list[str], list[tuple[str, pd.DataFrame]]]:
+    """Figures, summary lines and tables of a sizing study (from its CSV tables)."""
+    runs = pd.read_csv(out / "sizing_runs.csv")
+    tables = [("Sizing runs", runs)]
+    lines = []
+    for row in runs.itertuples():
+        lines.append(f"{row.run}: {row.message}")
+    paths = {name: out / f"{name}.csv" for name in ("sizing_designs", "sizing_constraints",
+                                                     "sizing_history",
+                                                     "sizing_mass_breakdown")}
+    frames = {name: pd.read_csv(path) for name, path in paths.items()
+              if path.exists() and path.stat().st_size > 1}
+    constraints = frames.get("sizing_constraints")
+    if constraints is not None and len(constraints):
+        save(sizing_boundary_figure(constraints), "sizing_boundary",
+             "Critical speed over the envelope: baseline and optima")
+        lines += _deformed_comparison(runs, constraints)
+        active = constraints[constraints["active"].astype(str) == "True"]
+        tables.append(("Active envelope points (margin <= 0.1 %)",
+                       active[["run", "alpha_deg", "phi_st_deg", "optimum_speed_mps",
+                               "optimum_kind", "optimum_frequency_hz", "optimum_mode"]]))
+        tables.append(("Constraint activity per envelope point", constraints))
+    if "sizing_history" in frames and len(frames["sizing_history"]):
+        save(sizing_history_figure(frames["sizing_history"]), "sizing_history",
+             "Convergence history")
+    if "sizing_mass_breakdown" in frames and len(frames["sizing_mass_breakdown"]):
+        save(mass_breakdown_figure(frames["sizing_mass_breakdown"]), "sizing_mass",
+             "Mass breakdown: baseline and optima")
+        tables.append(("Mass breakdown", frames["sizing_mass_breakdown"]))
+    if "sizing_designs" in frames:
+        tables.insert(1, ("Optimum designs", frames["sizing_designs"]))
+    return lines, tables
+
+
+def _deformed_comparison(runs: pd.DataFrame, constraints: pd.DataFrame) -> list[str]:
+    """How the deformed-geometry optimum differs from the initial-geometry one."""
+    lines = []
+    done = runs[runs["status"] == "ok"]
+    for deformed in done[done["geometry"] == "deformed"].itertuples():
+        initial = done[(done["geometry"] == "initial") & (done["driver"] == deformed.driver)]
+        if not len(initial):
+            initial = done[done["geometry"] == "initial"]
+        if not len(initial):
+            continue
+        reference = initial.iloc[0]
+        change = 100 * (deformed.mass_kg / reference.mass_kg - 1)
+        points = constraints[(constraints["run"] == deformed.run)
+                             & (constraints["active"].astype(str) == "True")]
+        before = constraints[(constraints["run"] == reference.run)
+                             & (constraints["active"].astype(str) == "True")]
+        lines.append(
+            f"deformed vs initial geometry ({deformed.run} vs {reference.run}): mass "
+            f"{deformed.mass_kg:.4g} vs {reference.mass_kg:.4g} kg ({change:+.2f} %); active "
+            "points with the static deformation: " + (", ".join(
+                f"alpha {r.alpha_deg:+g} / phi_st {r.phi_st_deg:+g}" for r in
+                points.itertuples()) or "none") + "; on the initial geometry: " + (", ".join(
+                    f"alpha {r.alpha_deg:+g} / phi_st {r.phi_st_deg:+g}" for r in
+                    before.itertuples()) or "none"))
+    return lines
+
+
 def write_report(out_dir: str | Path, formats: tuple[str, ...] = ("html", "markdown")
                  ) -> list[Path]:
     """Write ``report.html`` / ``report.md`` and their figures into the output folder."""
@@ -138,6 +200,10 @@ def write_report(out_dir: str | Path, formats: tuple[str, ...] = ("html", "markd
                            record["outputs"].get("divergence_speed_mps")),
                  f"vg_case_{row.case}", f"V-g / V-f, {title}")
 
+    sizing_lines, sizing_tables = [], []
+    if kind == "sizing":
+        sizing_lines, sizing_tables = _sizing_section(out, save)
+
     shown = table.drop(columns=[c for c in ("key", "message") if c in table])
     counts = table.status.value_counts().to_dict()
     lines_summary = [f"Study **{manifest['study']}** ({kind}), tdesign {manifest['tdesign_version']}",
@@ -157,6 +223,8 @@ def write_report(out_dir: str | Path, formats: tuple[str, ...] = ("html", "markd
     if kind == "calibration" and (out / "calibration_frequencies.csv").exists():
         extra_tables.append(("Calibrated frequencies",
                              pd.read_csv(out / "calibration_frequencies.csv")))
+    lines_summary += sizing_lines
+    extra_tables += sizing_tables
     if kind == "modes" and (out / "modes.csv").exists():
         extra_tables.append(("Modes", pd.read_csv(out / "modes.csv")))
     written = []

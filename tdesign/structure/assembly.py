@@ -91,11 +91,17 @@ def unit_spar_matrices(unit: Unit, properties: list[np.ndarray] | None = None
     frame = element_frame(positions[0], positions[-1], np.array(unit.chord_axis))
     length = np.linalg.norm(positions[1] - positions[0])
     spars = unit.element_spars()
+    # every element of a unit shares frame and length, and its matrices are linear in the
+    # six section properties: rotate the six unit-property matrices once
+    unit_vectors = np.eye(6)
+    stiffness_basis = np.array([to_global(local_stiffness(v, length), frame)
+                                for v in unit_vectors[:4]])
+    mass_basis = np.array([to_global(local_mass(v, length), frame) for v in unit_vectors[4:]])
     for e in range(unit.elements):
         props = spar_properties(spars[e]) if properties is None else properties[e]
         block = slice(6 * e, 6 * e + 12)
-        stiffness[block, block] += to_global(local_stiffness(props, length), frame)
-        mass[block, block] += to_global(local_mass(props, length), frame)
+        stiffness[block, block] += np.tensordot(props[:4], stiffness_basis, axes=1)
+        mass[block, block] += np.tensordot(props[4:], mass_basis, axes=1)
     return stiffness, mass
 
 

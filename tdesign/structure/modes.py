@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
@@ -48,6 +48,8 @@ class ModalResult:
     mechanisms : indices of zero-frequency modes (rigid-body motions, free hinges).
     unexpected_mechanisms : zero-frequency modes beyond the intended ones (rigid-body motion
         of a free structure, hinges without an actuator): an unrestrained model.
+    energy_shares : {description: (n_modes,)} share of each mode's energy by description;
+        the label is the largest.
     """
 
     assembly: Assembly
@@ -58,6 +60,11 @@ class ModalResult:
     labels: tuple[ModeLabel, ...]
     mechanisms: tuple[int, ...]
     unexpected_mechanisms: int = 0
+    energy_shares: dict[str, np.ndarray] = field(default_factory=dict)
+
+    def share(self, description: str) -> np.ndarray:
+        """(n_modes,) fraction of each mode's (strain) energy in ``description``."""
+        return self.energy_shares.get(description, np.zeros(len(self.omega)))
 
     def check_restrained(self) -> None:
         """Raise :class:`StructureError` if the model has unintended mechanisms."""
@@ -113,37 +120,66 @@ def _family(name: str) -> str:
     return name
 
 
-def _label(assembly: Assembly, shape: np.ndarray, mass_times_shape: np.ndarray,
-           mirror: np.ndarray, is_mechanism: bool) -> ModeLabel:
-    """Symmetry from the mirror map; unit and motion from where the mode stores its energy.
+def _labels(assembly: Assembly, shapes: np.ndarray, mirror: np.ndarray,
+            mechanisms: tuple[int, ...]) -> tuple[tuple[ModeLabel, ...], dict[str, np.ndarray]]:
+    """Symmetry from the mirror map; unit and motion from where each mode stores its energy.
 
     Strain energy decides (the fin bends in fin bending even though the heavy stabilizer on
     top carries most of the kinetic energy): spar strain energy split by unit and by the local
     DOF kind, actuator-spring energy booked as rotation of its control.  A mechanism has no
-    strain energy and is labelled by its kinetic energy instead.
+    strain energy and is labelled by its kinetic energy instead.  ``shapes``: (n_dof, n_modes).
+    Also returns each description's share of every mode's energy, {description: (n_modes,)}.
     """
-    score = float(shape @ (mirror.T @ mass_times_shape))   # +1 symmetric, -1 antisymmetric
-    symmetry = "symmetric" if score > 0.9 else ("antisymmetric" if score < -0.9 else "mixed")
-    weights = mass_times_shape if is_mechanism else assembly.stiffness_parts["spar"] @ shape
-    actuator_energy = shape * (assembly.stiffness_parts["actuators"] @ shape)
-    candidates: dict[tuple[str, str], float] = {}
+    mass_shapes = assembly.mass @ shapes
+    scores = np.einsum("im,im->m", shapes, mirror.T @ mass_shapes)  # +1 sym, -1 antisym
+    is_mechanism = np.zeros(shapes.shape[1], dtype=bool)
+    is_mechanism[list(mechanisms)] = True
+    weights = np.where(is_mechanism, mass_shapes, assembly.stiffness_parts["spar"] @ shapes)
+    actuator_energy = shapes * (assembly.stiffness_parts["actuators"] @ shapes)
     controls = set(assembly.model.control_names)
+    names: list[tuple[str, str]] = []
+    energies: list[np.ndarray] = []
     for unit in assembly.model.units:
         dofs = assembly.unit_dofs(unit.name)
         frame = element_frame(np.array(unit.root), np.array(unit.tip), np.array(unit.chord_axis))
-        local = np.kron(np.eye(2 * unit.n_nodes), frame)
-        parts = ((local @ shape[dofs]) * (local @ weights[dofs])).reshape(unit.n_nodes, 6)
-        by_motion = {"axial": parts[:, 0].sum(), "in-plane": parts[:, [1, 5]].sum(),
-                     "bending": parts[:, [2, 4]].sum(), "torsion": parts[:, 3].sum()}
+        local_shapes = np.einsum("ab,nbm->nam", frame, shapes[dofs].reshape(-1, 3,
+                                                                             shapes.shape[1]))
+        local_weights = np.einsum("ab,nbm->nam", frame, weights[dofs].reshape(-1, 3,
+                                                                               shapes.shape[1]))
+        parts = (local_shapes * local_weights).reshape(unit.n_nodes, 6, shapes.shape[1])
+        by_motion = {"axial": parts[:, 0].sum(0), "in-plane": parts[:, [1, 5]].sum((0, 1)),
+                     "bending": parts[:, [2, 4]].sum((0, 1)), "torsion": parts[:, 3].sum(0)}
         if unit.name in controls:
-            by_motion["rotation"] = by_motion.pop("torsion") + actuator_energy[dofs].sum()
+            # Rotation about the hinge stores its energy in the actuator; twisting of the
+            # control between its attachments (Table 3) stores it in the spar.  A free hinge
+            # has no strain energy: its kinetic torsion is the rotation.
+            by_motion["rotation"] = np.where(is_mechanism, by_motion["torsion"],
+                                             actuator_energy[dofs].sum(0))
+            by_motion["torsion"] = np.where(is_mechanism, 0.0, by_motion["torsion"])
         family = _family(unit.name)
         for motion, value in by_motion.items():
-            candidates[(family, motion)] = candidates.get((family, motion), 0.0) + value
-    family, motion = max(candidates, key=candidates.get)
-    if is_mechanism and motion != "rotation":
-        motion = "rigid"
-    return ModeLabel(symmetry, family, motion)
+            if (family, motion) in names:
+                energies[names.index((family, motion))] = energies[
+                    names.index((family, motion))] + value
+            else:
+                names.append((family, motion))
+                energies.append(value)
+    energy = np.array(energies)
+    winners = np.argmax(energy, axis=0)
+    positive = np.clip(energy, 0.0, None)
+    total = positive.sum(axis=0)
+    total[total <= 0.0] = 1.0
+    shares = {f"{motion} of {family}": positive[i] / total
+              for i, (family, motion) in enumerate(names)}
+    labels = []
+    for mode, (score, winner) in enumerate(zip(scores, winners)):
+        symmetry = "symmetric" if score > 0.9 else ("antisymmetric" if score < -0.9
+                                                    else "mixed")
+        family, motion = names[winner]
+        if is_mechanism[mode] and motion != "rotation":
+            motion = "rigid"
+        labels.append(ModeLabel(symmetry, family, motion))
+    return tuple(labels), shares
 
 
 def null_space_dimension(stiffness: np.ndarray, at_most: int) -> int:
@@ -172,13 +208,11 @@ def modal_analysis(model: StructuralModel | Assembly, count: int = 12) -> ModalR
     omega = np.sqrt(np.clip(eigenvalues, 0.0, None))
     omega[list(mechanisms)] = 0.0
     shapes = assembly.transformation @ vectors
-    mass = assembly.mass
-    mirror = mirror_operator(assembly)
-    labels = tuple(_label(assembly, shapes[:, i], mass @ shapes[:, i], mirror, i in mechanisms)
-                   for i in range(count))
+    labels, shares = _labels(assembly, shapes, mirror_operator(assembly), mechanisms)
     return ModalResult(assembly=assembly, frequencies_hz=omega / (2.0 * np.pi), omega=omega,
                        reduced_shapes=vectors, shapes=shapes, labels=labels,
-                       mechanisms=mechanisms, unexpected_mechanisms=unexpected)
+                       mechanisms=mechanisms, unexpected_mechanisms=unexpected,
+                       energy_shares=shares)
 
 
 def mass_breakdown(model: StructuralModel | Assembly) -> pd.DataFrame:

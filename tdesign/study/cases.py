@@ -13,6 +13,7 @@ import itertools
 import json
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -98,6 +99,12 @@ def make_cases(study: LoadedStudy) -> list[Case]:
                                             "deflections_deg": {}}, {}))
     elif analysis.kind == "calibration":
         raw.append(("calibration", analysis.model_dump(mode="json"), {}))
+    elif analysis.kind == "sizing":
+        spec = analysis.model_dump(mode="json")
+        runs = [(d, "initial") for d in analysis.drivers] + [
+            (d, "deformed") for d in analysis.deformed_drivers]
+        for driver, geometry in runs:
+            raw.append(("sizing", {"driver": driver, "geometry": geometry, "sizing": spec}, {}))
     elif analysis.kind == "sweep":
         if analysis.design == "full_factorial":
             grids = [[(p.path, v) for v in p.values] for p in analysis.parameters]
@@ -116,12 +123,17 @@ def make_cases(study: LoadedStudy) -> list[Case]:
             for i, (kind, parameters, overrides) in enumerate(raw)]
 
 
-def case_payload(study: LoadedStudy, case: Case) -> dict:
-    """Everything a worker needs to evaluate ``case`` (plain, picklable data)."""
+def case_payload(study: LoadedStudy, case: Case, checkpoint_dir: str | None = None) -> dict:
+    """Everything a worker needs to evaluate ``case`` (plain, picklable data).
+
+    ``checkpoint_dir``: where a long case (sizing) logs its progress for a resume.
+    """
     return {"model_data": study.model_data, "model_path": study.model_path,
             "kind": case.kind, "parameters": case.parameters, "overrides": case.overrides,
             "settings": study.spec.settings.model_dump(mode="json"), "key": case.key,
-            "index": case.index, "model_hash": study.model_hash}
+            "index": case.index, "model_hash": study.model_hash,
+            "checkpoint": None if checkpoint_dir is None else
+            str(Path(checkpoint_dir) / f"{case.key}.evaluations.jsonl")}
 
 
 def _flutter(model, parameters: dict, settings: dict) -> dict:
@@ -197,33 +209,43 @@ def _aero(model, parameters: dict) -> dict:
 LABEL_MISMATCH = 1.0     # residual added when a target gets a mode of another description
 
 
-def _match(modes, targets: list[dict]) -> list[tuple[dict, float | None, str | None]]:
+def _match(modes, targets: list[dict]) -> list[tuple[dict, float | None, str | None, float]]:
     """Pair targets with distinct modes of the right symmetry (an assignment problem).
 
-    The cost of a pair is the log frequency error plus ``LABEL_MISMATCH`` when the mode's
-    description differs from the target's, so a target takes the nearest mode of its own kind
-    and falls back to the nearest mode of its symmetry only when none of its kind is near: the
-    residual stays a smooth function of the parameters while the modes reorder.
+    The cost of a pair is the log frequency error plus a content mismatch: ``LABEL_MISMATCH``
+    times how far the share of the mode's energy in the target's description falls short of
+    the largest share of any other description (zero when the mode is labelled as the target
+    wants).  A target takes the nearest mode of its own kind and falls back to another mode of
+    its symmetry only when none of its kind is near; the shares vary smoothly with the
+    parameters, so the residual does too while modes reorder and trade content.  Returns
+    (target, frequency, description, mismatch) per target.
     """
     from scipy.optimize import linear_sum_assignment
 
     frequencies = np.asarray(modes.frequencies_hz)
+    shares = modes.energy_shares
+    mismatch = np.zeros((len(targets), len(frequencies)))
+    for i, target in enumerate(targets):
+        own = modes.share(target["description"])
+        others = np.max([value for name, value in shares.items()
+                         if name != target["description"]], axis=0, initial=0.0)
+        mismatch[i] = LABEL_MISMATCH * np.clip(others - own, 0.0, None)
     cost = np.full((len(targets), len(frequencies)), 1e6)
     for i, target in enumerate(targets):
         for j, (f, label) in enumerate(zip(frequencies, modes.labels)):
             if target["symmetry"] not in ("any", label.symmetry) or f <= 0:
                 continue
-            cost[i, j] = abs(np.log(f / target["frequency_hz"])) + (
-                0.0 if label.description == target["description"] else LABEL_MISMATCH)
+            cost[i, j] = abs(np.log(f / target["frequency_hz"])) + mismatch[i, j]
     rows, columns = linear_sum_assignment(cost)
     chosen = dict(zip(rows, columns))
     pairs = []
     for i, target in enumerate(targets):
         j = chosen.get(i)
         if j is None or cost[i, j] >= 1e6:
-            pairs.append((target, None, None))
+            pairs.append((target, None, None, LABEL_MISMATCH))
         else:
-            pairs.append((target, float(frequencies[j]), modes.labels[j].description))
+            pairs.append((target, float(frequencies[j]), modes.labels[j].description,
+                          float(mismatch[i, j])))
     return pairs
 
 
@@ -245,14 +267,30 @@ def _calibrate(data: dict, source: str, spec: dict, settings: dict) -> dict:
     static = spec.get("static")
     history: list[float] = []
 
+    # Targets measured on another configuration (a free hinge, Table 3) are matched on the
+    # spectrum of that configuration, one modal analysis per configuration.
+    configurations: dict[str, dict] = {}
+    for target in spec["frequencies"]:
+        configurations.setdefault(json.dumps(target.get("configuration") or {}, sort_keys=True),
+                                  target.get("configuration") or {})
+
     def evaluate(log_values: np.ndarray):
         values = {path: float(v) for path, v in zip(paths, np.exp(log_values))}
-        model = model_from_data(apply_overrides(data, values), source).aeroelastic()
-        modes = modal_analysis(assemble(model.structure), spec["n_modes"])
-        pairs = _match(modes, spec["frequencies"])
-        residual = [np.log(10.0) if f is None else np.log(f / t["frequency_hz"])
-                    + (0.0 if label == t["description"] else LABEL_MISMATCH)
-                    for t, f, label in pairs]
+        changed = apply_overrides(data, values)
+        model = model_from_data(changed, source).aeroelastic()
+        found = {}
+        for key, configuration in configurations.items():
+            structure = (model_from_data(apply_overrides(changed, configuration), source)
+                         .aeroelastic().structure if configuration else model.structure)
+            group = [t for t in spec["frequencies"] if json.dumps(
+                t.get("configuration") or {}, sort_keys=True) == key]
+            found.update({id(t): pair for t, pair in zip(group, _match(
+                modal_analysis(assemble(structure), spec["n_modes"]), group))})
+        pairs = [found[id(t)] for t in spec["frequencies"]]
+        # The frequency error and the content mismatch are separate residuals: added into
+        # one, a low frequency could cancel a wrong mode shape.
+        residual = [value for t, f, label, mismatch in pairs for value in (
+            np.log(10.0) if f is None else np.log(f / t["frequency_hz"]), mismatch)]
         deflection = None
         if static:
             at = model.with_setting(np.radians(static["phi_st_deg"]))
@@ -277,7 +315,7 @@ def _calibrate(data: dict, source: str, spec: dict, settings: dict) -> dict:
     table = [{"symmetry": t["symmetry"], "description": t["description"],
               "target_hz": t["frequency_hz"], "computed_hz": f, "computed_description": label,
               "error_pct": None if f is None else 100 * (f / t["frequency_hz"] - 1)}
-             for t, f, label in pairs]
+             for t, f, label, _ in pairs]
     worst = max((abs(row["error_pct"]) for row in table if row["error_pct"] is not None),
                 default=float("inf"))
     unmatched = sum(row["computed_hz"] is None or row["computed_description"]
@@ -320,6 +358,11 @@ def evaluate_case(payload: dict) -> dict:
                 record = _aero(loaded, parameters)
             elif kind == "calibration":
                 record = _calibrate(data, payload["model_path"], parameters, settings)
+            elif kind == "sizing":
+                from .sizing import run_sizing
+
+                record = run_sizing(data, payload["model_path"], parameters["sizing"],
+                                    parameters, settings, payload.get("checkpoint"))
             else:
                 model = loaded.aeroelastic()
                 if kind == "modes":

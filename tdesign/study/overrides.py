@@ -30,7 +30,8 @@ class OverrideError(Exception):
         super().__init__(message)
 
 
-def _steps(path: str) -> list:
+def path_steps(path: str) -> list:
+    """The segments of a parameter path: names, list positions (int) and ``*``."""
     steps: list = []
     for segment in path.split("."):
         match = _SEGMENT.match(segment)
@@ -95,14 +96,14 @@ def apply_overrides(data: dict, overrides: dict[str, float]) -> dict:
     entry of a list)."""
     result = copy.deepcopy(data)
     for path, value in overrides.items():
-        _set(result, _steps(path), value, path, "")
+        _set(result, path_steps(path), value, path, "")
     return result
 
 
 def read_value(data: dict, path: str):
     """The value at ``path`` in model-file ``data`` (an :class:`OverrideError` if none)."""
     node, where = data, ""
-    for step in _steps(path):
+    for step in path_steps(path):
         if step == EVERY:          # the value of the first entry stands for all
             step = 0
         node = _select(node, step, path, where)

@@ -25,6 +25,9 @@ SCALAR_OUTPUTS = {
              "Cn_yaw", "lift_N", "side_force_N", "drag_nearfield_N", "n_panels"),
     "modes": ("total_mass_kg",),
     "calibration": ("worst_error_pct", "unmatched", "evaluations", "rms_log_error"),
+    "sizing": ("feasible", "mass_kg", "baseline_mass_kg", "mass_change_pct", "min_speed_mps",
+               "required_speed_mps", "baseline_min_speed_mps", "evaluations",
+               "designs_evaluated", "basis_updates", "static_solves"),
 }
 
 
@@ -101,11 +104,16 @@ def run_study(study: LoadedStudy, output_dir: str | Path, *, workers: int | None
         finished[record["key"]] = record
         report(record)
 
-    run_cases((case_payload(study, case) for case in pending), workers, scheduler, on_result)
+    run_cases((case_payload(study, case, str(store.cases_dir)) for case in pending), workers,
+              scheduler, on_result)
     table = pd.DataFrame([case_row(case, finished[case.key]) for case in cases])
     files = write_tables(study, out, table, [finished[c.key] for c in cases])
     if study.spec.analysis.kind == "calibration":
         files.append(write_calibrated_model(study, out, finished[cases[0].key]))
+    if study.spec.analysis.kind == "sizing":
+        from .sizing_output import write_sizing_outputs
+
+        files.extend(write_sizing_outputs(study, out, [finished[c.key] for c in cases]))
     counts = table.status.value_counts().to_dict()
     summary = {"study": study.spec.name, "model": study.model.spec.name,
                "analysis": study.spec.analysis.kind, "tdesign_version": __version__,

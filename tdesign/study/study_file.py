@@ -149,6 +149,9 @@ class FrequencyTargetSpec(Strict):
     description: str = Field(min_length=1, description="mode description as tdesign labels "
                              "it, e.g. `bending of fin`, `in-plane of stabilizer`")
     frequency_hz: PositiveNumber = Field(description="target frequency (Hz)")
+    configuration: dict[str, float] = Field(
+        default_factory=dict, description="model changes (parameter paths) under which this "
+        "target was measured, e.g. an actuator stiffness of 0 for the free-hinge spectrum")
 
 
 class StaticTargetSpec(Strict):
@@ -188,22 +191,78 @@ class CalibrationAnalysisSpec(Strict):
         return self
 
 
-class ReservedAnalysisSpec(Strict):
-    """Kinds whose runner arrives with its own issue (sizing, pareto): refused clearly."""
+Driver = Literal["slsqp", "trust-constr", "ipopt", "scp"]
 
-    kind: Literal["sizing", "pareto"]
+
+class DesignVariableSpec(Strict):
+    """One design variable: a number that sets one or several (linked) model fields."""
+
+    name: str | None = Field(None, description="name in reports (default: the path)")
+    path: str | None = Field(None, description="model field it sets (see Sizing)")
+    paths: list[str] | None = Field(None, min_length=1, description="several fields set to "
+                                    "the same value (linked), instead of `path`")
+    min: Annotated[Number, Field(ge=0.0)] = Field(description="lower bound")
+    max: PositiveNumber = Field(description="upper bound")
+    initial: Number | None = Field(None, description="starting value (default: the model's)")
+
+    @model_validator(mode="after")
+    def _one_path(self) -> "DesignVariableSpec":
+        if (self.path is None) == (self.paths is None):
+            raise ValueError("give either `path` or `paths`")
+        if self.min >= self.max:
+            raise ValueError("min must be below max")
+        return self
+
+
+class SizingAnalysisSpec(Strict):
+    """Minimum mass with the critical speed above the target over an alpha x phi_st grid."""
+
+    kind: Literal["sizing"]
+    variables: list[DesignVariableSpec] = Field(min_length=1, description="design variables")
+    target_speed_mps: PositiveNumber = Field(description="V_target (m/s)")
+    margin: Annotated[Number, Field(ge=0.0, lt=1.0)] = Field(
+        0.0, description="required V >= (1 + margin) V_target")
+    alpha_deg: list[AngleDeg] = Field(min_length=1, description="envelope angles of attack")
+    phi_st_deg: list[AngleDeg] = Field(min_length=1, description="envelope settings (deg)")
+    drivers: list[Driver] = Field(["slsqp"], min_length=1, description="slsqp, trust-constr, "
+                                  "ipopt, scp: each sizes on the initial geometry")
+    deformed_drivers: list[Driver] = Field(default_factory=list, description="drivers that "
+                                           "also size with the static deformation included")
+    linearization: Linearization = Field("full", description="full or classical")
+    speed_max_mps: PositiveNumber | None = Field(None, description="upper end of each "
+                                                 "critical-speed search (default 1.5 V_req)")
+    n_speeds: Annotated[int, Field(ge=4, le=400)] = Field(40, description="search grid points")
+    max_iterations: Count = Field(60, description="driver iterations per basis")
+    basis_updates: Annotated[int, Field(ge=0, le=20)] = Field(
+        6, description="refreshes of the Ritz basis at the optimum, at most")
+
+    @model_validator(mode="after")
+    def _speeds(self) -> "SizingAnalysisSpec":
+        required = (1.0 + self.margin) * self.target_speed_mps
+        if self.speed_max_mps is not None and self.speed_max_mps <= required:
+            raise ValueError(f"speed_max_mps must exceed the required speed {required:g} m/s")
+        if len(set(self.drivers)) != len(self.drivers):
+            raise ValueError("drivers: each driver once")
+        return self
+
+
+class ReservedAnalysisSpec(Strict):
+    """Kinds whose runner arrives with its own issue (pareto): refused clearly."""
+
+    kind: Literal["pareto"]
 
     @model_validator(mode="before")
     @classmethod
     def _refuse(cls, data):
         kind = data.get("kind") if isinstance(data, dict) else None
         raise ValueError(f"analysis kind {kind!r} is not available in this version of tdesign "
-                         "(it arrives with the sizing and Pareto work)")
+                         "(it arrives with the Pareto work)")
 
 
 AnalysisSpec = Annotated[Union[AeroAnalysisSpec, ModesAnalysisSpec, StaticAnalysisSpec,
                                FlutterAnalysisSpec, EnvelopeAnalysisSpec, SweepAnalysisSpec,
-                               CalibrationAnalysisSpec, ReservedAnalysisSpec],
+                               CalibrationAnalysisSpec, SizingAnalysisSpec,
+                               ReservedAnalysisSpec],
                          Field(discriminator="kind")]
 
 
@@ -342,6 +401,21 @@ def load_study(path: str | Path) -> LoadedStudy:
                 raise document.error(f"makes the model invalid: {error.field}: "
                                      f"{error.message}",
                                      ("analysis", "parameters", index, "path")) from None
+    if analysis.kind == "sizing":
+        from .sizing import check_variables
+
+        check_variables(data, analysis.variables, model.unit_families or {}, document,
+                        str(model_path))
+    for index, target in enumerate(getattr(analysis, "frequencies", None) or []):
+        for target_path, value in target.configuration.items():
+            where = ("analysis", "frequencies", index, "configuration", target_path)
+            try:
+                model_from_data(apply_overrides(data, {target_path: value}), str(model_path))
+            except OverrideError as error:
+                raise document.error(str(error), where) from None
+            except InputError as error:
+                raise document.error(f"makes the model invalid: {error.field}: "
+                                     f"{error.message}", where) from None
     if analysis.kind in ("static", "flutter", "envelope", "sweep", "modes"):
         settings = [getattr(analysis, "phi_st_deg", 0.0)]
         if isinstance(settings[0], list):

@@ -1,0 +1,86 @@
+"""Wall time and flutter evaluations of ``studies/dsm_sizing.yaml`` per driver and geometry.
+
+Run: ``python benchmarks/sizing.py [--deformed] [--drivers slsqp,scp]``.  Each driver sizes
+the reference T-tail of the study (its variables, envelope and target) in this process, one
+after the other, without the results store; it prints per run the wall time, the designs
+evaluated (each one: the critical speed at every envelope point with its gradient), the
+static solves, the mass reached and the time per evaluation as a ratio to one evaluation of
+the baseline.  Goals: initial-geometry sizing under 5 minutes, deformed-geometry sizing under
+30 minutes on this 2-core machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+
+from tdesign.design.drivers import DriverSettings, run_driver
+from tdesign.design.problem import EnvelopePoint, SizingProblem, SizingSettings
+from tdesign.study.model_file import model_from_data
+from tdesign.study.overrides import apply_overrides
+from tdesign.study.sizing import design_overrides, resolve_variables
+from tdesign.study.study_file import load_study
+
+STUDY = Path(__file__).parents[1] / "studies" / "dsm_sizing.yaml"
+
+
+def problem_of(study, deformed: bool) -> SizingProblem:
+    analysis, settings = study.spec.analysis, study.spec.settings
+    data = study.model_data
+    parameters, lower, upper, initial = resolve_variables(data, analysis.variables,
+                                                          study.model.unit_families)
+
+    def build(values):
+        return model_from_data(apply_overrides(data, design_overrides(analysis.variables,
+                                                                      values)),
+                               study.model_path).aeroelastic()
+
+    points = tuple(EnvelopePoint(np.radians(a), np.radians(p)) for p in analysis.phi_st_deg
+                   for a in analysis.alpha_deg)
+    return SizingProblem(build, parameters, lower, upper, initial, points, SizingSettings(
+        target_speed=analysis.target_speed_mps, margin=analysis.margin,
+        speed_max=analysis.speed_max_mps, n_speeds=analysis.n_speeds, n_modes=settings.n_modes,
+        damping=settings.damping, density=settings.density_kgpm3,
+        linearization=analysis.linearization, deformed=deformed, tolerance=settings.tolerance))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--deformed", action="store_true", help="deformed geometry too")
+    parser.add_argument("--drivers", default="slsqp,trust-constr,ipopt,scp")
+    args = parser.parse_args()
+    study = load_study(STUDY)
+    analysis = study.spec.analysis
+    geometries = [False, True] if args.deformed else [False]
+    print(f"{STUDY.name}: {len(analysis.variables)} variables, "
+          f"{len(analysis.alpha_deg) * len(analysis.phi_st_deg)} envelope points")
+    for deformed in geometries:
+        baseline_problem = problem_of(study, deformed)
+        start = time.perf_counter()
+        baseline = baseline_problem.evaluate(baseline_problem.initial)
+        first = time.perf_counter() - start          # includes the basis and aerodynamics
+        start = time.perf_counter()
+        baseline_problem.evaluate(baseline_problem.initial * (1 + 1e-6))
+        one = time.perf_counter() - start
+        geometry = "deformed" if deformed else "initial"
+        print(f"\n{geometry} geometry: baseline {baseline.mass:.4f} kg, lowest critical speed "
+              f"{baseline.speeds.min():.3f} m/s (required {baseline.required_speed:.3f}); "
+              f"first evaluation {first:.2f} s (basis, aerodynamics), then {one:.2f} s each")
+        for driver in args.drivers.split(","):
+            problem = problem_of(study, deformed)
+            start = time.perf_counter()
+            result = run_driver(problem, driver, DriverSettings(
+                max_iterations=analysis.max_iterations, basis_updates=analysis.basis_updates))
+            wall = time.perf_counter() - start
+            solves = sum(e.static_solves for e in problem.cache.values())
+            print(f"  {driver:>12}: {wall:7.1f} s, {problem.evaluations:4d} evaluations "
+                  f"({wall / max(problem.evaluations, 1) / one:.2f} x one evaluation each), "
+                  f"{solves} static solves, {result.basis_updates + 1} bases, mass "
+                  f"{result.evaluation.mass:.4f} kg, feasible {result.feasible}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,317 @@
+"""Optimisation drivers for a :class:`~.problem.SizingProblem`.
+
+Every driver works on the scaled variables ``u = (x - lower) / (upper - lower)`` in [0, 1],
+minimises ``mass / mass_0`` subject to the normalised critical-speed constraints
+``c(u) = V / V_req - 1 >= 0`` with their exact Jacobian, and records every design it
+evaluates:
+
+* ``slsqp`` and ``trust-constr``: :func:`scipy.optimize.minimize` (the exact mass Hessian,
+  which is constant, goes to ``trust-constr``);
+* ``ipopt``: CasADi's IPOPT; the mass is written in CasADi symbols (it is exactly quadratic in
+  the variables: the mass of a rectangle is ``rho L w h``) and the constraints enter through a
+  :class:`casadi.Callback` that supplies their Jacobian;
+* ``scp``: sequential convex programming with cvxpy: convex quadratic mass model (the positive
+  part of its Hessian), linearised constraints with elastic slacks, an infinity-norm trust
+  region, and an accept/reject test on an exact-penalty merit function.
+
+The problem's Ritz basis is refreshed at each driver's optimum and the driver restarted there
+until the mass and the critical speeds settle (``basis updates``); the final design is always
+evaluated on its own modes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from .problem import DesignEvaluation, SizingProblem, mass_hessian
+
+DRIVERS = ("slsqp", "trust-constr", "ipopt", "scp")
+FEASIBILITY = 1e-4      # a constraint counts as met at V >= (1 - 1e-4) V_req
+BUFFER = 2e-4           # drivers aim at V >= (1 + 2e-4) V_req
+
+
+@dataclass(frozen=True)
+class DriverSettings:
+    max_iterations: int = 60
+    tolerance: float = 1e-6
+    basis_updates: int = 12
+    basis_tolerance: float = 2e-3     # relative mass change that ends the basis updates
+    move_limit: float = 0.25          # of each variable's range, per basis
+
+
+@dataclass
+class DriverResult:
+    """Outcome of one driver.
+
+    Attributes
+    ----------
+    driver : its name; values : (n,) the final design; evaluation : on its own modes;
+    feasible : every constraint met within ``FEASIBILITY``; message : one line;
+    history : one dict per evaluated design (``evaluation``, ``basis``, ``mass_kg``,
+    ``violation``, ``values``); basis_updates : how many times the basis was refreshed.
+    """
+
+    driver: str
+    values: np.ndarray
+    evaluation: DesignEvaluation
+    feasible: bool
+    message: str
+    history: list = field(default_factory=list)
+    basis_updates: int = 0
+
+    @property
+    def binding_points(self) -> list[int]:
+        """Envelope points whose constraint is active or violated at the end (c <= 1e-3)."""
+        return [int(i) for i in np.flatnonzero(self.evaluation.constraints <= 1e-3)]
+
+
+class _Scaled:
+    """The problem on scaled variables, recording every evaluation."""
+
+    def __init__(self, problem: SizingProblem, history: list, basis: int,
+                 observer: Callable[[dict], None] | None) -> None:
+        self.problem, self.history, self.basis, self.observer = problem, history, basis, observer
+        self.span = problem.upper - problem.lower
+        self.mass0 = problem.evaluate(problem.initial).mass
+
+    def values(self, u) -> np.ndarray:
+        return self.problem.lower + np.clip(np.asarray(u, dtype=float), 0.0, 1.0) * self.span
+
+    def scaled(self, values) -> np.ndarray:
+        return (np.asarray(values, dtype=float) - self.problem.lower) / self.span
+
+    def evaluation(self, u) -> DesignEvaluation:
+        before = self.problem.evaluations
+        result = self.problem.evaluate(self.values(u))
+        if self.problem.evaluations > before or not self.history or not np.array_equal(
+                self.history[-1]["values"], result.values.tolist()):
+            entry = {"evaluation": len(self.history) + 1, "basis": self.basis,
+                     "mass_kg": result.mass, "violation": result.violation,
+                     "min_speed_mps": float(result.speeds.min()),
+                     "values": result.values.tolist()}
+            self.history.append(entry)
+            if self.observer:
+                self.observer(entry)
+        return result
+
+    def objective(self, u) -> float:
+        return self.evaluation(u).mass / self.mass0
+
+    def gradient(self, u) -> np.ndarray:
+        return self.evaluation(u).mass_gradient * self.span / self.mass0
+
+    def constraints(self, u) -> np.ndarray:
+        # a small buffer keeps the optimum feasible once evaluated on its own modes
+        return self.evaluation(u).constraints - BUFFER
+
+    def jacobian(self, u) -> np.ndarray:
+        return self.evaluation(u).constraint_jacobian * self.span[None, :]
+
+    def hessian(self) -> np.ndarray:
+        units = self.problem.build(self.problem.initial).structure.units
+        return mass_hessian(self.problem.parameters, units) * np.outer(self.span, self.span) \
+            / self.mass0
+
+
+def _scipy(scaled: _Scaled, start: np.ndarray, low: np.ndarray, high: np.ndarray,
+           method: str, settings: DriverSettings):
+    from scipy.optimize import Bounds, NonlinearConstraint, minimize
+
+    if method == "SLSQP":
+        result = minimize(scaled.objective, start, jac=scaled.gradient, method="SLSQP",
+                          bounds=list(zip(low, high)),
+                          constraints=[{"type": "ineq", "fun": scaled.constraints,
+                                        "jac": scaled.jacobian}],
+                          options={"maxiter": settings.max_iterations,
+                                   "ftol": settings.tolerance})
+    else:
+        hessian = scaled.hessian()
+        result = minimize(scaled.objective, start, jac=scaled.gradient,
+                          hess=lambda u: hessian, method="trust-constr",
+                          bounds=Bounds(low, high),
+                          constraints=[NonlinearConstraint(scaled.constraints, 0.0, np.inf,
+                                                           jac=scaled.jacobian)],
+                          options={"maxiter": 3 * settings.max_iterations,
+                                   "gtol": 10 * settings.tolerance, "xtol": 1e-8,
+                                   "initial_tr_radius": 0.1,
+                                   # a small barrier: the optimum sits on the constraints
+                                   "initial_barrier_parameter": 1e-3,
+                                   "initial_barrier_tolerance": 1e-3})
+    return np.clip(result.x, low, high), str(result.message)
+
+
+def _ipopt(scaled: _Scaled, start: np.ndarray, low: np.ndarray, high: np.ndarray,
+           settings: DriverSettings):
+    import casadi
+
+    n = len(start)
+    p = len(scaled.problem.points)
+
+    class Jacobian(casadi.Callback):
+        def __init__(self, name: str, opts: dict) -> None:
+            casadi.Callback.__init__(self)
+            self.construct(name, opts)
+
+        def get_n_in(self):
+            return 2
+
+        def get_n_out(self):
+            return 1
+
+        def get_sparsity_in(self, i):
+            return casadi.Sparsity.dense(n, 1) if i == 0 else casadi.Sparsity.dense(p, 1)
+
+        def get_sparsity_out(self, i):
+            return casadi.Sparsity.dense(p, n)
+
+        def eval(self, arg):
+            return [casadi.DM(scaled.jacobian(np.array(arg[0]).ravel()))]
+
+    class Constraints(casadi.Callback):
+        def __init__(self, name: str, opts: dict) -> None:
+            casadi.Callback.__init__(self)
+            self.construct(name, opts)
+
+        def get_n_in(self):
+            return 1
+
+        def get_n_out(self):
+            return 1
+
+        def get_sparsity_in(self, i):
+            return casadi.Sparsity.dense(n, 1)
+
+        def get_sparsity_out(self, i):
+            return casadi.Sparsity.dense(p, 1)
+
+        def eval(self, arg):
+            return [casadi.DM(scaled.constraints(np.array(arg[0]).ravel()))]
+
+        def has_jacobian(self):
+            return True
+
+        def get_jacobian(self, name, inames, onames, opts):
+            self.jacobian_callback = Jacobian(name, opts)   # kept alive with its owner
+            return self.jacobian_callback
+
+    u = casadi.MX.sym("u", n)
+    # the mass, exactly quadratic in the variables, in CasADi symbols
+    f0 = scaled.objective(start)
+    g0 = casadi.DM(scaled.gradient(start))
+    h = casadi.DM(scaled.hessian())
+    step = u - casadi.DM(start)
+    mass = f0 + casadi.dot(g0, step) + 0.5 * casadi.dot(step, casadi.mtimes(h, step))
+    constraints = Constraints("critical_speeds", {"enable_fd": False})
+    solver = casadi.nlpsol("sizing", "ipopt", {"x": u, "f": mass, "g": constraints(u)}, {
+        "ipopt.hessian_approximation": "limited-memory", "ipopt.print_level": 0,
+        "print_time": False, "ipopt.sb": "yes", "ipopt.tol": 10 * settings.tolerance,
+        "ipopt.acceptable_tol": 1e-4, "ipopt.acceptable_iter": 3,
+        "ipopt.mu_strategy": "adaptive", "ipopt.constr_viol_tol": 1e-6,
+        "ipopt.max_iter": 3 * settings.max_iterations})
+    solution = solver(x0=start, lbx=low, ubx=high, lbg=0.0, ubg=np.inf)
+    return np.clip(np.array(solution["x"]).ravel(), low, high), str(
+        solver.stats()["return_status"])
+
+
+def _scp(scaled: _Scaled, start: np.ndarray, low: np.ndarray, high: np.ndarray,
+          settings: DriverSettings):
+    import cvxpy as cp
+
+    n = len(start)
+    hessian = scaled.hessian()
+    values, vectors = np.linalg.eigh(0.5 * (hessian + hessian.T))
+    convex = (vectors * np.clip(values, 0.0, None)) @ vectors.T   # its positive part
+    penalty = 100.0
+    radius = 0.25
+
+    def merit(u) -> float:
+        return scaled.objective(u) + penalty * float(np.clip(-scaled.constraints(u), 0.0,
+                                                             None).sum())
+
+    u = np.array(start, dtype=float)
+    message = "iteration limit"
+    for _ in range(settings.max_iterations):
+        f, g = scaled.objective(u), scaled.gradient(u)
+        c, jac = scaled.constraints(u), scaled.jacobian(u)
+        d = cp.Variable(n)
+        slack = cp.Variable(len(c), nonneg=True)
+        model = g @ d + 0.5 * cp.quad_form(d, cp.psd_wrap(convex)) + penalty * cp.sum(slack)
+        subproblem = cp.Problem(cp.Minimize(model), [
+            c + jac @ d + slack >= 0, u + d >= low, u + d <= high, cp.norm_inf(d) <= radius])
+        subproblem.solve(solver=cp.CLARABEL)
+        if d.value is None:
+            message = f"subproblem {subproblem.status}"
+            break
+        step = np.asarray(d.value)
+        predicted = merit(u) - (f + float(model.value))
+        if predicted <= settings.tolerance * max(1.0, abs(f)) or np.abs(step).max() < 1e-7:
+            message = "converged: the convex model predicts no further decrease"
+            break
+        trial = np.clip(u + step, low, high)
+        ratio = (merit(u) - merit(trial)) / predicted
+        if ratio > 0.1:
+            u = trial
+            if ratio > 0.75 and np.abs(step).max() > 0.9 * radius:
+                radius = min(2.0 * radius, 1.0)
+            elif ratio < 0.25:
+                radius *= 0.5
+        else:
+            radius *= 0.25
+        if radius < 1e-6:
+            message = "trust region collapsed"
+            break
+    return u, message
+
+
+def run_driver(problem: SizingProblem, driver: str,
+               settings: DriverSettings = DriverSettings(),
+               observer: Callable[[dict], None] | None = None) -> DriverResult:
+    """Size with ``driver`` (one of :data:`DRIVERS`).
+
+    The reduced model is accurate near the design whose modes span its basis, so each pass
+    runs the driver within move limits (``settings.move_limit`` of each variable's range
+    around the basis design), then refreshes the basis at the pass's optimum.  The passes end
+    when the optimum, evaluated on its own modes, is feasible, inside the move limits and its
+    mass has settled; a pass whose optimum turns out violated on its own modes halves the
+    move limit.
+    """
+    if driver not in DRIVERS:
+        raise ValueError(f"unknown driver {driver!r}")
+    history: list = []
+    current = problem
+    span = problem.upper - problem.lower
+    start = (problem.initial - problem.lower) / span
+    move = settings.move_limit
+    previous_mass = None
+    message = ""
+    updates = 0
+    for update in range(settings.basis_updates + 1):
+        scaled = _Scaled(current, history, update, observer)
+        low = np.clip(start - move, 0.0, 1.0)
+        high = np.clip(start + move, 0.0, 1.0)
+        if driver in ("slsqp", "trust-constr"):
+            u, message = _scipy(scaled, start, low, high,
+                                "SLSQP" if driver == "slsqp" else driver, settings)
+        elif driver == "ipopt":
+            u, message = _ipopt(scaled, start, low, high, settings)
+        else:
+            u, message = _scp(scaled, start, low, high, settings)
+        values = scaled.values(u)
+        current = current.with_basis(values)
+        own = _Scaled(current, history, update + 1, observer).evaluation(u)
+        updates = update
+        at_limit = bool(np.any((np.abs(u - low) <= 1e-6) & (low > 0.0))
+                        or np.any((np.abs(u - high) <= 1e-6) & (high < 1.0)))
+        settled = (previous_mass is not None and abs(own.mass - previous_mass)
+                   <= settings.basis_tolerance * own.mass)
+        if own.violation <= FEASIBILITY and not at_limit and (settled or update > 0):
+            break
+        if own.violation > 0.02:
+            move *= 0.5
+        previous_mass, start = own.mass, u
+    feasible = own.violation <= FEASIBILITY
+    return DriverResult(driver=driver, values=values, evaluation=own, feasible=feasible,
+                        message=message, history=history, basis_updates=updates)

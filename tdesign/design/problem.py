@@ -1,0 +1,415 @@
+"""The sizing problem: minimum mass with critical speeds above the requirement everywhere.
+
+One object serves every driver: ``evaluate(values)`` returns the mass, the critical speed at
+every envelope point and their exact derivatives (on the current Ritz basis, see
+:mod:`.reduced`), cached by design.  Constraints are normalised, ``V_i / V_req - 1 >= 0``
+with ``V_req = (1 + margin) V_target``.
+
+Initial geometry (paper Fig. 5): the aerodynamic matrices on the basis are built once per
+envelope point and basis.  Deformed geometry (Fig. 6): the critical speed of a point is the
+*matched* one, ``V = V_crit(equilibrium at V)``: starting from the initial-geometry speed, the
+static equilibrium (eq. 17, in the design's Ritz modes) is solved at the current estimate, the
+critical speed recomputed with the coefficients linearised about it, and the estimate updated
+by secant steps until it moves by less than the tolerance (2-4 static solves).  Its gradient
+holds that equilibrium's coefficients fixed: the change of the static deformation with the
+design is neglected (measured in the tests against finite differences of the matched speed).
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass, field, fields, replace
+from typing import Callable, MutableMapping
+
+import numpy as np
+
+from ..aero.flight import FlightCondition
+from ..aeroelastic.analysis import FlutterSettings
+from ..aeroelastic.static import displaced_base, static_equilibrium
+from ..coupling.generalized import linearisation_base
+from ..coupling.model import AeroelasticModel
+from ..errors import InputError
+from ..structure.assembly import Assembly, assemble
+from ..structure.model import RectangleSpar
+from ..structure.modes import ModalResult, mass_breakdown, modal_analysis
+from .critical import CriticalPoint, critical_speed, polish_crossing, speed_gradient
+from .parameters import (DesignParameter, SparDimension, mass_derivative, matrix_derivatives,
+                         projected_derivatives)
+from .reduced import ReducedStructure, reduce
+
+
+@dataclass(frozen=True)
+class EnvelopePoint:
+    """One flight condition of the envelope: angle of attack and stabilizer setting [rad]."""
+
+    alpha: float
+    phi_st: float
+
+    @property
+    def label(self) -> str:
+        return (f"alpha {np.degrees(self.alpha):+.4g} deg, "
+                f"phi_st {np.degrees(self.phi_st):+.4g} deg")
+
+
+@dataclass(frozen=True)
+class SizingSettings(FlutterSettings):
+    """The requirement and the critical-speed search of a sizing problem.
+
+    The search fields are :class:`FlutterSettings`'; besides: target_speed ``V_target``
+    [m/s]; margin, required ``V >= (1 + margin) V_target``; speed_max, the upper end of each
+    search [m/s] (default 1.5 V_req); deformed, include the static aeroelastic deformation
+    (matched-point speed).
+    """
+
+    speed_max: float | None = None
+    n_speeds: int = 40
+    target_speed: float = 1.0
+    margin: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not (self.target_speed > 0.0 and self.margin >= 0.0):
+            raise InputError("expected target_speed > 0 and margin >= 0",
+                             field="target_speed")
+        search = {f.name: getattr(self, f.name) for f in fields(FlutterSettings)}
+        FlutterSettings(**{**search, "speed_max": self.top_speed})   # validates the search
+
+    @property
+    def required_speed(self) -> float:
+        return (1.0 + self.margin) * self.target_speed
+
+    @property
+    def top_speed(self) -> float:
+        return self.speed_max or 1.5 * self.required_speed
+
+    def speeds(self) -> np.ndarray:
+        return np.linspace(self.top_speed / self.n_speeds, self.top_speed, self.n_speeds)
+
+
+@dataclass(frozen=True)
+class DesignEvaluation:
+    """Everything the drivers need about one design.
+
+    values : (n,) design variables [their units]; mass [kg] and mass_gradient (n,);
+    speeds : (p,) critical speed per envelope point [m/s]; speed_gradients (p, n);
+    kinds, frequencies_hz, modes : per point, what goes unstable;
+    constraints : (p,) ``V / V_req - 1``; constraint_jacobian : (p, n);
+    static_solves : static equilibria solved for this design (deformed geometry).
+    """
+
+    values: np.ndarray
+    mass: float
+    mass_gradient: np.ndarray
+    speeds: np.ndarray
+    speed_gradients: np.ndarray
+    kinds: tuple[str, ...]
+    frequencies_hz: tuple[float, ...]
+    modes: tuple[str, ...]
+    required_speed: float
+    static_solves: int = 0
+
+    @property
+    def constraints(self) -> np.ndarray:
+        return self.speeds / self.required_speed - 1.0
+
+    @property
+    def constraint_jacobian(self) -> np.ndarray:
+        return self.speed_gradients / self.required_speed
+
+    @property
+    def violation(self) -> float:
+        return float(np.clip(-self.constraints, 0.0, None).max(initial=0.0))
+
+    def to_dict(self) -> dict:
+        return {"values": self.values.tolist(), "mass": self.mass,
+                "mass_gradient": self.mass_gradient.tolist(), "speeds": self.speeds.tolist(),
+                "speed_gradients": self.speed_gradients.tolist(), "kinds": list(self.kinds),
+                "frequencies_hz": list(self.frequencies_hz), "modes": list(self.modes),
+                "required_speed": self.required_speed, "static_solves": self.static_solves}
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "DesignEvaluation":
+        return cls(values=np.array(data["values"]), mass=data["mass"],
+                   mass_gradient=np.array(data["mass_gradient"]),
+                   speeds=np.array(data["speeds"]),
+                   speed_gradients=np.array(data["speed_gradients"]).reshape(
+                       len(data["speeds"]), len(data["values"])),
+                   kinds=tuple(data["kinds"]), frequencies_hz=tuple(data["frequencies_hz"]),
+                   modes=tuple(data["modes"]), required_speed=data["required_speed"],
+                   static_solves=data.get("static_solves", 0))
+
+
+@dataclass
+class _Basis:
+    """Per stabilizer setting: the Ritz basis, its labels, the aerodynamics per point."""
+
+    shapes: np.ndarray
+    labels: list[str]
+    modes: ModalResult
+    aero: dict = field(default_factory=dict)      # point index -> (Cq, Cqdot) on the basis
+
+
+class SizingProblem:
+    """Minimum total mass subject to ``V_crit(point) >= V_req`` at every envelope point.
+
+    Parameters
+    ----------
+    build : design values (n,) -> the aeroelastic model of that design (at phi_st = 0).
+    parameters : what each design variable is, for the derivatives of K, M and the mass.
+    lower, upper, initial : (n,) bounds and starting design.
+    points : the envelope.
+    settings : requirement and analysis settings.
+    names : variable names for reports.
+    basis_values : the design whose modes span the basis (default: ``initial``).
+    cache : a mapping that keeps evaluations (e.g. backed by the results store).
+    counter : shared count of computed evaluations (re-based copies share it).
+    """
+
+    def __init__(self, build: Callable[[np.ndarray], AeroelasticModel],
+                 parameters: tuple[DesignParameter, ...], lower, upper, initial,
+                 points: tuple[EnvelopePoint, ...], settings: SizingSettings,
+                 names: tuple[str, ...] | None = None, basis_values=None,
+                 cache: MutableMapping | None = None, counter: list | None = None) -> None:
+        self.build = build
+        self.parameters = tuple(parameters)
+        self.lower = np.asarray(lower, dtype=float)
+        self.upper = np.asarray(upper, dtype=float)
+        self.initial = np.asarray(initial, dtype=float)
+        self.points = tuple(points)
+        self.settings = settings
+        self.names = tuple(names or (f"x{i}" for i in range(len(self.parameters))))
+        self.basis_values = np.array(self.initial if basis_values is None else basis_values,
+                                     dtype=float)
+        self.cache = {} if cache is None else cache
+        self._bases: dict[float, _Basis] | None = None
+        self._count = counter if counter is not None else [0]
+        if not (len(self.lower) == len(self.upper) == len(self.initial)
+                == len(self.parameters)) or np.any(self.lower >= self.upper):
+            raise InputError("design variables need lower < upper and one value each",
+                             field="variables")
+
+    @property
+    def size(self) -> int:
+        return len(self.parameters)
+
+    def with_basis(self, values) -> "SizingProblem":
+        """The same problem on the Ritz basis of design ``values`` (shares the cache)."""
+        return SizingProblem(self.build, self.parameters, self.lower, self.upper,
+                             self.initial, self.points, self.settings, self.names, values,
+                             self.cache, self._count)
+
+    @property
+    def evaluations(self) -> int:
+        """Designs computed (not taken from the cache) by this problem and its re-based
+        copies."""
+        return self._count[0]
+
+    # -- basis --------------------------------------------------------------------------
+    def _basis(self) -> dict[float, _Basis]:
+        if self._bases is None:
+            model = self.build(self.basis_values)
+            self._bases = {}
+            for index, point in enumerate(self.points):
+                at = self._bases.get(point.phi_st)
+                turned = model.with_setting(point.phi_st)
+                if at is None:
+                    assembly = assemble(turned.structure)
+                    modes = modal_analysis(assembly, self.settings.n_modes)
+                    modes.check_restrained()
+                    if modes.mechanisms:
+                        raise InputError("sizing needs a structure without zero-frequency "
+                                         "modes", field="structure")
+                    at = _Basis(modes.shapes, [l.description for l in modes.labels], modes)
+                    self._bases[point.phi_st] = at
+                if not self.settings.deformed:
+                    base = linearisation_base(turned, self._condition(point, 1.0),
+                                              self.settings.linearization, at.modes.assembly)
+                    at.aero[index] = base.linearise(at.shapes)
+        return self._bases
+
+    def _condition(self, point: EnvelopePoint, speed: float) -> FlightCondition:
+        return FlightCondition(speed, self.settings.density, point.alpha, 0.0, {})
+
+    def _key(self, values: np.ndarray) -> str:
+        digest = hashlib.sha256(np.ascontiguousarray(self.basis_values).tobytes()
+                                + np.ascontiguousarray(values).tobytes())
+        return digest.hexdigest()[:24]
+
+    # -- evaluation ---------------------------------------------------------------------
+    def evaluate(self, values) -> DesignEvaluation:
+        """Mass, critical speeds and their derivatives at design ``values`` (cached)."""
+        values = np.asarray(values, dtype=float)
+        key = self._key(values)
+        if key in self.cache:
+            cached = self.cache[key]
+            return cached if isinstance(cached, DesignEvaluation) else \
+                DesignEvaluation.from_dict(cached)
+        bases = self._basis()
+        model = self.build(values)
+        assembly = assemble(model.structure)
+        mass = float(mass_breakdown(assembly)["total_kg"].sum())
+        mass_gradient = np.array([mass_derivative(p, assembly, matrix_derivatives(p, assembly)[1])
+                                  for p in self.parameters])
+        speeds = np.zeros(len(self.points))
+        gradients = np.zeros((len(self.points), self.size))
+        kinds, frequencies, modes = [], [], []
+        solves = 0
+        settings = self.settings
+        for phi_st, basis in bases.items():
+            turned = model.with_setting(phi_st)
+            turned_assembly = assemble(turned.structure)
+            reduced = reduce(basis.shapes, turned_assembly, settings.damping)
+            derivatives = [projected_derivatives(parameter, turned_assembly, basis.shapes)
+                           for parameter in self.parameters]
+            for index, point in enumerate(self.points):
+                if point.phi_st != phi_st:
+                    continue
+                if settings.deformed:
+                    critical, cq, cqdot, used, equilibrium = self._deformed(
+                        turned, turned_assembly, basis, reduced, point)
+                    solves += used
+                else:
+                    cq, cqdot = basis.aero[index]
+                    critical = critical_speed(reduced, cq, cqdot, settings.density,
+                                              settings.speeds(), basis.labels,
+                                              settings.tolerance)
+                speeds[index] = critical.speed
+                gradients[index] = speed_gradient(critical, reduced, cq, cqdot,
+                                                  settings.density, derivatives)
+                if settings.deformed and critical.kind == "flutter":
+                    gradients[index] = self._with_deformation(
+                        gradients[index], critical, reduced, cq, equilibrium, derivatives)
+                kinds.append((index, critical.kind))
+                frequencies.append((index, critical.frequency_hz))
+                modes.append((index, critical.mode))
+        evaluation = DesignEvaluation(
+            values=values.copy(), mass=mass, mass_gradient=mass_gradient, speeds=speeds,
+            speed_gradients=gradients, kinds=tuple(v for _, v in sorted(kinds)),
+            frequencies_hz=tuple(v for _, v in sorted(frequencies)),
+            modes=tuple(v for _, v in sorted(modes)),
+            required_speed=settings.required_speed, static_solves=solves)
+        self._count[0] += 1
+        self.cache[key] = evaluation.to_dict() if not isinstance(self.cache, dict) \
+            else evaluation
+        return evaluation
+
+    def _coefficients(self, model, assembly, basis, point, reference, amplitudes):
+        """(Cq, Cqdot) on the basis, unit speed and density, about the geometry displaced by
+        ``basis @ amplitudes`` (the static equilibrium is always solved with the full
+        linearisation; the classical one then sees the deformed planform)."""
+        base = displaced_base(model, self._condition(point, 1.0), "full", assembly, reference,
+                              basis.shapes @ amplitudes)
+        if self.settings.linearization == "classical":
+            base = linearisation_base(model, self._condition(point, 1.0), "classical",
+                                      assembly, base.state.lattice, base.coupling)
+        return base.linearise(basis.shapes)
+
+    def _deformed(self, model: AeroelasticModel, assembly: Assembly, basis: _Basis,
+                  reduced: ReducedStructure, point: EnvelopePoint):
+        """Matched-point critical speed on the deformed geometry (see the module notes).
+
+        Returns the critical point, its (Cq, Cqdot) on the basis, the static solves and the
+        equilibrium data the gradient needs (``None`` without an equilibrium)."""
+        settings = self.settings
+        shapes = basis.shapes @ reduced.vectors          # the design's Ritz modes
+        modes = replace(basis.modes, assembly=assembly, shapes=shapes, omega=reduced.omega,
+                        frequencies_hz=reduced.omega / (2 * np.pi))
+        reference = linearisation_base(model, self._condition(point, 1.0), "full", assembly)
+        cq, cqdot = self._coefficients(model, assembly, basis, point, reference,
+                                       np.zeros(reduced.size))
+        critical = critical_speed(reduced, cq, cqdot, settings.density, settings.speeds(),
+                                  basis.labels, settings.tolerance)
+        guesses: list[tuple[float, float]] = []
+        solves = 0
+        speed = critical.speed
+        amplitudes = None
+        state = None
+        for _ in range(8):
+            equilibrium = static_equilibrium(model, self._condition(point, speed), modes,
+                                             "full", initial_amplitudes=amplitudes)
+            solves += 1
+            if not equilibrium.converged:
+                # no equilibrium at this speed: static divergence bounds the critical speed
+                divergence = equilibrium.divergence_speed or speed
+                critical = CriticalPoint("divergence", min(speed, divergence), 0.0,
+                                         "static divergence (deformed)", 0j, None, None,
+                                         critical.speed_max)
+                return critical, cq, cqdot, solves, None
+            amplitudes = equilibrium.amplitudes
+            fixed = reduced.vectors @ amplitudes            # on the basis
+            cq, cqdot = self._coefficients(model, assembly, basis, point, reference, fixed)
+            critical = critical_speed(reduced, cq, cqdot, settings.density,
+                                      settings.speeds(), basis.labels, settings.tolerance)
+            state = (model, assembly, basis, point, reference, fixed, speed)
+            guesses.append((speed, critical.speed - speed))
+            if abs(critical.speed - speed) <= settings.tolerance * speed or \
+                    critical.kind == "none":
+                break
+            if len(guesses) >= 2 and guesses[-1][1] != guesses[-2][1]:
+                (u0, r0), (u1, r1) = guesses[-2], guesses[-1]
+                speed = u1 - r1 * (u1 - u0) / (r1 - r0)
+            else:
+                speed = critical.speed
+            speed = float(np.clip(speed, settings.speeds()[0], settings.speeds()[-1]))
+        return critical, cq, cqdot, solves, state
+
+    def _with_deformation(self, frozen: np.ndarray, critical: CriticalPoint,
+                          reduced: ReducedStructure, cq: np.ndarray, state,
+                          derivatives) -> np.ndarray:
+        """Add the change of the static deformation to a frozen-equilibrium gradient.
+
+        With the equilibrium ``(K~ - q Cq) dxi = -dK~ xi`` for a design change and
+        ``(K~ - q Cq) dxi = (2 / V) K~ xi`` for a speed change, and ``D V_c[v]`` the change
+        of the critical speed when the aerodynamics are linearised about the geometry
+        displaced along ``v`` (a forward difference of the relinearisation, 1e-4 of the
+        deformation, and the polished crossing), the matched speed ``V = V_c(xi(V, x), x)`` moves by
+        ``(dV_c/dx + D V_c[dxi/dx]) / (1 - D V_c[dxi/dV])``.
+        """
+        if state is None:
+            return frozen
+        model, assembly, basis, point, reference, fixed, speed = state
+        density = self.settings.density
+        tangent = reduced.stiffness - density * speed**2 * cq
+        directions = [-np.linalg.solve(tangent, d_stiffness @ fixed)
+                      for d_stiffness, _ in derivatives]
+        by_speed = np.linalg.solve(tangent, 2.0 / speed * (reduced.stiffness @ fixed))
+        scale = max(float(np.linalg.norm(fixed)), 1e-12)
+
+        def along(direction: np.ndarray) -> float:
+            norm = float(np.linalg.norm(direction))
+            if norm == 0.0:
+                return 0.0
+            step = 1e-4 * scale / norm
+            cq_s, cqdot_s = self._coefficients(model, assembly, basis, point, reference,
+                                               fixed + step * direction)
+            moved = polish_crossing(reduced, cq_s, cqdot_s, density, critical).speed
+            return (moved - critical.speed) / step
+
+        through_speed = along(by_speed)
+        corrected = np.array([frozen[i] + along(d) for i, d in enumerate(directions)])
+        return corrected / (1.0 - through_speed)
+
+
+def mass_hessian(parameters: tuple[DesignParameter, ...], units) -> np.ndarray:
+    """(n, n) second derivatives of the total mass: ``rho L`` for a width and a height of the
+    same rectangular spar elements (the mass of a rectangle is bilinear), else zero.
+
+    ``units`` : the structural model's units (for element lengths and materials).
+    """
+    by_name = {unit.name: unit for unit in units}
+    n = len(parameters)
+    hessian = np.zeros((n, n))
+    for i, a in enumerate(parameters):
+        for j, b in enumerate(parameters):
+            if not (isinstance(a, SparDimension) and isinstance(b, SparDimension)) or \
+                    {a.dimension, b.dimension} != {"width", "height"}:
+                continue
+            for name in set(a.units) & set(b.units):
+                unit = by_name[name]
+                spars = unit.element_spars()
+                first = range(unit.elements) if a.elements is None else range(*a.elements)
+                second = range(unit.elements) if b.elements is None else range(*b.elements)
+                length = float(np.linalg.norm(np.subtract(unit.tip, unit.root))) / unit.elements
+                hessian[i, j] += sum(spars[e].material.density * length
+                                     for e in set(first) & set(second)
+                                     if isinstance(spars[e], RectangleSpar))
+    return hessian

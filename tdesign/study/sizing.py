@@ -1,0 +1,275 @@
+"""Sizing studies: design variables named by parameter paths, one case per driver and geometry.
+
+A design variable is one number that sets one or several fields of the model file (``path`` or
+``paths``: linked fields share the value; a mirrored unit is one field for both halves).  The
+fields a sizing variable may set are those whose effect on K, M and the mass is known in
+closed form:
+
+    structure.units.<unit>.spar.width_m | height_m             (a rectangular spar)
+    structure.units.<unit>.spar[<i>].width_m | height_m        (one segment of a spar)
+    structure.hinges.<control>.attachments[<i>].actuator_stiffness_nmprad
+    structure.units.<unit>.balance_masses[<i>].mass_kg | arm_m
+
+The evaluations of a run are appended to a log in the results store as they are made, so an
+interrupted run replays them instead of recomputing (the drivers are deterministic).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import MutableMapping
+from pathlib import Path
+
+import numpy as np
+
+from ..design.parameters import (ActuatorStiffness, BalanceMassValue, DesignParameter,
+                                 SparDimension)
+from ..errors import InputError
+from .overrides import OverrideError, apply_overrides, path_steps, read_value
+
+SIZING_FIELDS = ("structure.units.<unit>.spar.width_m / height_m",
+                 "structure.units.<unit>.spar[<i>].width_m / height_m",
+                 "structure.hinges.<control>.attachments[<i>].actuator_stiffness_nmprad",
+                 "structure.units.<unit>.balance_masses[<i>].mass_kg / arm_m")
+
+
+def _entry(items: list, selector, key: str, path: str) -> dict:
+    if isinstance(selector, int):
+        if selector < len(items):
+            return items[selector]
+    else:
+        for item in items:
+            if item.get(key) == selector:
+                return item
+    raise OverrideError(path, f"no entry {selector!r} for {path}")
+
+
+def design_parameter(data: dict, path: str, families: dict) -> DesignParameter:
+    """The structural parameter a sizing path sets (an :class:`OverrideError` otherwise)."""
+    steps = path_steps(path)
+    expected = f"a sizing variable must be one of: {'; '.join(SIZING_FIELDS)}"
+    structure = data.get("structure") or {}
+    if len(steps) >= 4 and steps[:2] == ["structure", "units"] and isinstance(steps[2], str):
+        unit = _entry(structure.get("units", []), steps[2], "name", path)
+        names = tuple(families.get(unit["name"], (unit["name"],)))
+        rest = steps[3:]
+        if rest[0] == "spar" and rest[-1] in ("width_m", "height_m"):
+            dimension = rest[-1][:-2]
+            spar = unit["spar"]
+            if len(rest) == 2 and isinstance(spar, dict) and "width_m" in spar:
+                return SparDimension(names, dimension)
+            if len(rest) == 3 and isinstance(rest[1], int) and isinstance(spar, list):
+                counts = [int(s.get("elements") or 0) for s in spar]
+                if rest[1] < len(counts) and "width_m" in spar[rest[1]]:
+                    first = sum(counts[:rest[1]])
+                    return SparDimension(names, dimension, (first, first + counts[rest[1]]))
+        if rest[0] == "balance_masses" and len(rest) == 3 and isinstance(rest[1], int) and \
+                rest[2] in ("mass_kg", "arm_m"):
+            balance = _entry(unit.get("balance_masses", []), rest[1], "node", path)
+            return BalanceMassValue(names, int(balance["node"]), rest[2][:-3] if rest[2]
+                                    == "mass_kg" else "arm")
+    if len(steps) == 6 and steps[:2] == ["structure", "hinges"] and steps[3] == "attachments" \
+            and isinstance(steps[4], int) and steps[5] == "actuator_stiffness_nmprad":
+        hinge = _entry(structure.get("hinges", []), steps[2], "control", path)
+        attachment = _entry(hinge["attachments"], steps[4], "node", path)
+        return ActuatorStiffness(tuple(families.get(hinge["control"], (hinge["control"],))),
+                                 int(attachment["node"]))
+    raise OverrideError(path, f"{path} is not a sizing variable; {expected}")
+
+
+def variable_paths(variable) -> list[str]:
+    return list(variable.paths) if variable.paths else [variable.path]
+
+
+def variable_name(variable) -> str:
+    return variable.name or variable_paths(variable)[0]
+
+
+def resolve_variables(data: dict, variables, families: dict):
+    """(parameters, lower, upper, initial) of the study's variables on model ``data``."""
+    parameters, lower, upper, initial = [], [], [], []
+    for variable in variables:
+        paths = variable_paths(variable)
+        kinds = [design_parameter(data, path, families) for path in paths]
+        parameters.append(_link(kinds, paths[0]))
+        start = variable.initial if variable.initial is not None else float(
+            read_value(data, paths[0]))
+        lower.append(variable.min)
+        upper.append(variable.max)
+        initial.append(start)
+    return tuple(parameters), np.array(lower), np.array(upper), np.array(initial)
+
+
+def _link(kinds: list[DesignParameter], path: str) -> DesignParameter:
+    """One parameter for linked paths of the same kind (their units or controls united)."""
+    first = kinds[0]
+    if len(kinds) == 1:
+        return first
+    if any(type(k) is not type(first) for k in kinds):
+        raise OverrideError(path, "linked paths must set fields of the same kind")
+    if isinstance(first, ActuatorStiffness):
+        if any(k.node != first.node for k in kinds):
+            raise OverrideError(path, "linked actuators must sit at the same node")
+        return ActuatorStiffness(sum((k.controls for k in kinds), ()), first.node)
+    if isinstance(first, BalanceMassValue):
+        if any((k.node, k.quantity) != (first.node, first.quantity) for k in kinds):
+            raise OverrideError(path, "linked balance masses must be the same quantity at the "
+                                "same node")
+        return BalanceMassValue(sum((k.units for k in kinds), ()), first.node, first.quantity)
+    if any((k.dimension, k.elements) != (first.dimension, first.elements) for k in kinds):
+        raise OverrideError(path, "linked spar fields must be the same dimension of the same "
+                            "elements")
+    return SparDimension(sum((k.units for k in kinds), ()), first.dimension, first.elements)
+
+
+def design_overrides(variables, values) -> dict[str, float]:
+    """{path: value} that puts design ``values`` into the model file."""
+    return {path: float(value) for variable, value in zip(variables, values)
+            for path in variable_paths(variable)}
+
+
+class EvaluationLog(MutableMapping):
+    """Evaluations by key, kept in memory and appended to a JSON-lines file as they come.
+
+    A line cut short by an interruption is ignored on reading; everything before it is kept.
+    """
+
+    def __init__(self, path: str | Path | None) -> None:
+        self.path = None if path is None else Path(path)
+        self.entries: dict = {}
+        if self.path is not None and self.path.exists():
+            for line in self.path.read_text().splitlines():
+                try:
+                    entry = json.loads(line)
+                except json.JSONDecodeError:
+                    continue
+                self.entries[entry["key"]] = entry["evaluation"]
+
+    def __getitem__(self, key):
+        return self.entries[key]
+
+    def __setitem__(self, key, value) -> None:
+        self.entries[key] = value
+        if self.path is not None:
+            with self.path.open("a") as stream:
+                stream.write(json.dumps({"key": key, "evaluation": value}) + "\n")
+                stream.flush()
+                os.fsync(stream.fileno())
+
+    def __delitem__(self, key) -> None:
+        raise TypeError("evaluations are never deleted")
+
+    def __iter__(self):
+        return iter(self.entries)
+
+    def __len__(self) -> int:
+        return len(self.entries)
+
+
+def run_sizing(data: dict, source: str, spec: dict, run: dict, settings: dict,
+               checkpoint: str | None) -> dict:
+    """One sizing run (``run``: driver and geometry) of a sizing analysis ``spec``."""
+    from ..design.drivers import DriverSettings, run_driver
+    from ..design.problem import EnvelopePoint, SizingProblem, SizingSettings
+    from ..structure.assembly import assemble
+    from ..structure.modes import mass_breakdown
+    from .model_file import model_from_data
+    from .study_file import DesignVariableSpec
+
+    variables = [DesignVariableSpec(**v) for v in spec["variables"]]
+    loaded = model_from_data(data, source)
+    parameters, lower, upper, initial = resolve_variables(data, variables,
+                                                          loaded.unit_families or {})
+
+    def build(values):
+        return model_from_data(apply_overrides(data, design_overrides(variables, values)),
+                               source).aeroelastic()
+
+    points = tuple(EnvelopePoint(np.radians(a), np.radians(p)) for p in spec["phi_st_deg"]
+                   for a in spec["alpha_deg"])
+    problem_settings = SizingSettings(
+        target_speed=spec["target_speed_mps"], margin=spec["margin"],
+        speed_max=spec.get("speed_max_mps"), n_speeds=spec["n_speeds"],
+        n_modes=settings["n_modes"], damping=settings["damping"],
+        density=settings["density_kgpm3"], linearization=spec["linearization"],
+        deformed=run["geometry"] == "deformed", tolerance=settings["tolerance"])
+    names = tuple(variable_name(v) for v in variables)
+    problem = SizingProblem(build, parameters, lower, upper, initial, points,
+                            problem_settings, names, cache=EvaluationLog(checkpoint))
+    baseline = problem.with_basis(initial).evaluate(initial)
+    result = run_driver(problem, run["driver"], DriverSettings(
+        max_iterations=spec["max_iterations"], basis_updates=spec["basis_updates"]))
+    optimum = result.evaluation
+    required = problem_settings.required_speed
+    table = []
+    for index, point in enumerate(points):
+        table.append({
+            "point": index, "alpha_deg": float(np.degrees(point.alpha)),
+            "phi_st_deg": float(np.degrees(point.phi_st)),
+            "baseline_speed_mps": float(baseline.speeds[index]),
+            "baseline_kind": baseline.kinds[index],
+            "optimum_speed_mps": float(optimum.speeds[index]),
+            "optimum_kind": optimum.kinds[index],
+            "optimum_frequency_hz": float(optimum.frequencies_hz[index]),
+            "optimum_mode": optimum.modes[index], "required_speed_mps": required,
+            "margin_pct": float(100 * optimum.constraints[index]),
+            "active": bool(optimum.constraints[index] <= 1e-3)})
+    binding = [table[i] for i in result.binding_points]
+    where = ", ".join(f"alpha {r['alpha_deg']:+g} / phi_st {r['phi_st_deg']:+g} deg "
+                      f"({r['optimum_speed_mps']:.2f} m/s)" for r in binding)
+    if result.feasible:
+        message = (f"{run['driver']} ({run['geometry']} geometry): {optimum.mass:.4g} kg "
+                   f"(baseline {baseline.mass:.4g} kg); active: {where or 'none'}")
+    else:
+        message = (f"infeasible: no design within the bounds reaches {required:.4g} m/s "
+                   f"everywhere; {run['driver']} ends {100 * optimum.violation:.2f} % short "
+                   f"at {where}")
+    breakdown = {"baseline": mass_breakdown(assemble(build(initial).structure)).to_dict(
+        orient="records"), "optimum": mass_breakdown(assemble(build(result.values).structure))
+        .to_dict(orient="records")}
+    outputs = {
+        "driver": run["driver"], "geometry": run["geometry"], "feasible": result.feasible,
+        "mass_kg": optimum.mass, "baseline_mass_kg": baseline.mass,
+        "mass_change_pct": 100 * (optimum.mass / baseline.mass - 1),
+        "min_speed_mps": float(optimum.speeds.min()), "required_speed_mps": required,
+        "baseline_min_speed_mps": float(baseline.speeds.min()),
+        "evaluations": problem.evaluations,
+        "designs_evaluated": len(result.history), "basis_updates": result.basis_updates,
+        "static_solves": int(sum(entry["static_solves"] for entry in problem.cache.values())),
+        "driver_message": result.message,
+        "variables": [{"name": name, "paths": variable_paths(v), "lower": float(lo),
+                       "upper": float(hi), "baseline": float(x0), "optimum": float(x),
+                       "at_bound": bool(min(x - lo, hi - x) <= 1e-6 * (hi - lo))}
+                      for name, v, lo, hi, x0, x in zip(names, variables, lower, upper,
+                                                        initial, result.values)],
+        "overrides": design_overrides(variables, result.values),
+        "points": table, "binding_points": result.binding_points, "history": result.history,
+        "mass_breakdown": breakdown}
+    return {"status": "ok" if result.feasible else "infeasible", "message": message,
+            "outputs": outputs}
+
+
+def check_variables(data: dict, variables, families: dict, document, model_path: str) -> None:
+    """Validate the variables of a sizing study against its model (one-line errors)."""
+    from .model_file import model_from_data
+
+    for index, variable in enumerate(variables):
+        where = ("analysis", "variables", index)
+        try:
+            paths = variable_paths(variable)
+            kinds = [design_parameter(data, path, families) for path in paths]
+            _link(kinds, paths[0])
+            value = variable.initial if variable.initial is not None else float(
+                read_value(data, paths[0]))
+        except OverrideError as error:
+            raise document.error(str(error), (*where, "path")) from None
+        if not variable.min <= value <= variable.max:
+            raise document.error(f"initial value {value:g} is outside [{variable.min:g}, "
+                                 f"{variable.max:g}]", (*where, "initial")) from None
+        for bound in (variable.min, variable.max):
+            try:
+                model_from_data(apply_overrides(data, {p: bound for p in paths}), model_path)
+            except InputError as error:
+                raise document.error(f"bound {bound:g} makes the model invalid: {error.field}: "
+                                     f"{error.message}", (*where, "min")) from None

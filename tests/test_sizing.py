@@ -1,0 +1,308 @@
+"""Minimum-mass sizing: derivatives against finite differences, drivers, studies (issue 8)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from tdesign.aeroelastic.analysis import FlutterSettings, flutter_analysis
+from tdesign.aero.flight import FlightCondition
+from tdesign.design.critical import critical_speed, speed_gradient
+from tdesign.design.drivers import run_driver
+from tdesign.design.parameters import matrix_derivatives
+from tdesign.design.problem import EnvelopePoint, SizingProblem, SizingSettings
+from tdesign.design.reduced import damping_derivative, reduced_structure
+from tdesign.study.model_file import model_from_data
+from tdesign.study.overrides import apply_overrides
+from tdesign.study.sizing import design_overrides, resolve_variables
+from tdesign.study.study_file import DesignVariableSpec
+from tdesign.study.yaml_io import YamlDocument
+
+ROOT = Path(__file__).parents[1]
+MODEL = ROOT / "studies" / "models" / "dsm_ttail.yaml"
+VARIABLES = [
+    {"name": "fin_width", "path": "structure.units.fin.spar.width_m", "min": 0.03, "max": 0.2},
+    {"name": "fin_height", "path": "structure.units.fin.spar.height_m", "min": 0.004,
+     "max": 0.015},
+    {"name": "stab_height", "path": "structure.units.stabilizer.spar.height_m", "min": 0.005,
+     "max": 0.02},
+    {"name": "rudder_actuator",
+     "path": "structure.hinges.rudder.attachments[1].actuator_stiffness_nmprad", "min": 5.0,
+     "max": 500.0},
+    {"name": "elevator_balance",
+     "path": "structure.units.elevator.balance_masses[0].mass_kg", "min": 0.0, "max": 0.3},
+]
+
+
+def dsm_problem(targets=24.0, variables=VARIABLES, points=((0.0, 0.0), (4.0, 6.0)),
+                deformed=False, n_modes=8) -> SizingProblem:
+    data = YamlDocument(MODEL).data
+    specs = [DesignVariableSpec(**v) for v in variables]
+    loaded = model_from_data(data, str(MODEL))
+    parameters, lower, upper, initial = resolve_variables(data, specs, loaded.unit_families)
+
+    def build(values):
+        return model_from_data(apply_overrides(data, design_overrides(specs, values)),
+                               str(MODEL)).aeroelastic()
+
+    return SizingProblem(build, parameters, lower, upper, initial,
+                         tuple(EnvelopePoint(np.radians(a), np.radians(p)) for a, p in points),
+                         SizingSettings(target_speed=targets, n_modes=n_modes, n_speeds=30,
+                                        deformed=deformed),
+                         names=tuple(v["name"] for v in variables))
+
+
+def test_modal_damping_derivative_matches_central_differences():
+    """d(D~) from the Cholesky and square-root derivatives, with a repeated frequency."""
+    rng = np.random.default_rng(3)
+    basis = np.linalg.qr(rng.normal(size=(6, 6)))[0]
+    stiffness = basis @ np.diag([1.0, 4.0, 4.0, 9.0, 16.0, 30.0]) @ basis.T
+    mass = np.eye(6) + 0.1 * (lambda a: a @ a.T)(rng.normal(size=(6, 6)))
+    d_stiffness = (lambda a: a + a.T)(rng.normal(size=(6, 6)))
+    d_mass = (lambda a: a + a.T)(0.1 * rng.normal(size=(6, 6)))
+    reduced = reduced_structure(stiffness, mass, 0.02)
+    analytic = damping_derivative(reduced, d_stiffness, d_mass)
+    h = 1e-6
+    numeric = (reduced_structure(stiffness + h * d_stiffness, mass + h * d_mass, 0.02).damping
+               - reduced_structure(stiffness - h * d_stiffness, mass - h * d_mass, 0.02)
+               .damping) / (2 * h)
+    assert np.abs(analytic - numeric).max() <= 1e-6 * np.abs(numeric).max()
+    # modal damping: Psi^T D~ Psi = 2 zeta Omega exactly
+    psi = reduced.vectors
+    assert np.allclose(psi.T @ reduced.damping @ psi, np.diag(0.04 * reduced.omega), atol=1e-12)
+
+
+def test_reduced_flutter_on_own_modes_equals_the_flutter_analysis():
+    problem = dsm_problem(n_modes=10)
+    model = problem.build(problem.initial).with_setting(np.radians(6.0))
+    condition = FlightCondition(1.0, 1.225, np.radians(4.0), 0.0, {})
+    reference = flutter_analysis(model, condition, FlutterSettings(n_modes=10, tolerance=1e-6))
+    evaluation = problem.evaluate(problem.initial)
+    assert evaluation.speeds[1] == pytest.approx(reference.flutter_speed, rel=1e-5)
+    assert evaluation.frequencies_hz[1] == pytest.approx(reference.flutter_frequency_hz,
+                                                         rel=1e-4)
+
+
+def test_flutter_speed_and_mass_gradients_match_central_differences():
+    """Semi-analytic dV/dx (eigenvalue derivatives and the crossing) vs central differences
+    of the polished critical speed, for every kind of variable; the mass is exactly
+    quadratic, so its gradient is exact too."""
+    problem = dsm_problem()
+    x0 = problem.initial.copy()
+    x0[4] = 0.05                           # a balance mass away from its zero bound
+    problem = problem.with_basis(x0)
+    base = problem.evaluate(x0)
+    assert set(base.kinds) == {"flutter"}
+    for i in range(problem.size):
+        h = 1e-4 * (problem.upper[i] - problem.lower[i])
+        up, down = x0.copy(), x0.copy()
+        up[i] += h
+        down[i] -= h
+        plus, minus = problem.evaluate(up), problem.evaluate(down)
+        numeric = (plus.speeds - minus.speeds) / (2 * h)
+        scale = np.abs(numeric).max()
+        assert np.abs(base.speed_gradients[:, i] - numeric).max() <= 1e-4 * scale, \
+            problem.names[i]
+        assert base.mass_gradient[i] == pytest.approx((plus.mass - minus.mass) / (2 * h),
+                                                      rel=1e-6, abs=1e-9)
+
+
+def test_deformed_geometry_gradient_includes_the_change_of_the_static_deformation():
+    """Matched-point speed on the deformed geometry: the gradient with the equilibrium's
+    sensitivity agrees with central differences of the whole matched solve (which carries the
+    static iteration's 1e-4 tolerance, hence the looser bound); holding the equilibrium fixed
+    would get the stabilizer spar's effect wrong in sign, because a stiffer stabilizer deflects
+    less under load."""
+    problem = dsm_problem(variables=VARIABLES[1:3], points=((4.0, 6.0),), deformed=True)
+    x0 = problem.initial
+    base = problem.evaluate(x0)
+    initial = dsm_problem(variables=VARIABLES[1:3], points=((4.0, 6.0),)).evaluate(x0)
+    assert base.speeds[0] != pytest.approx(initial.speeds[0], rel=1e-3)
+    for i in range(problem.size):
+        h = 1e-3 * (problem.upper[i] - problem.lower[i])
+        up, down = x0.copy(), x0.copy()
+        up[i] += h
+        down[i] -= h
+        numeric = (problem.evaluate(up).speeds[0] - problem.evaluate(down).speeds[0]) / (2 * h)
+        assert base.speed_gradients[0, i] == pytest.approx(numeric, rel=0.03), problem.names[i]
+    assert np.sign(base.speed_gradients[0, 1]) != np.sign(initial.speed_gradients[0, 1])
+
+
+def test_divergence_speed_gradient_matches_central_differences():
+    """A reduced model with only an aerodynamic stiffness: static divergence is critical."""
+    stiffness = np.diag([2.0, 5.0, 9.0])
+    mass = np.eye(3)
+    # a symmetric aerodynamic stiffness with aerodynamic damping: no flutter, divergence only
+    cq = np.diag([0.004, -0.001, 0.0005]) + 0.0005 * (np.ones((3, 3)) - np.eye(3))
+    cqdot = -0.01 * np.eye(3)
+    d_stiffness = np.diag([1.0, 0.3, 0.1])
+    speeds = np.linspace(1.0, 60.0, 60)
+
+    def point(t):
+        reduced = reduced_structure(stiffness + t * d_stiffness, mass, 0.0)
+        return reduced, critical_speed(reduced, cq, cqdot, 1.0, speeds)
+
+    reduced, critical = point(0.0)
+    assert critical.kind == "divergence"
+    lowest = 1.0 / np.sqrt(np.linalg.eigvals(np.linalg.solve(stiffness, cq)).real.max())
+    assert critical.speed == pytest.approx(lowest, rel=1e-12)
+    analytic = speed_gradient(critical, reduced, cq, cqdot, 1.0,
+                              [(d_stiffness, np.zeros((3, 3)))])[0]
+    h = 1e-5
+    numeric = (point(h)[1].speed - point(-h)[1].speed) / (2 * h)
+    assert analytic == pytest.approx(numeric, rel=1e-6)
+
+
+def test_parameter_derivatives_of_linked_mirrored_units_add_both_halves():
+    problem = dsm_problem()
+    assembly = __import__("tdesign.structure.assembly", fromlist=["assemble"]).assemble(
+        problem.build(problem.initial).structure)
+    stab = problem.parameters[2]
+    assert stab.units == ("stabilizer_right", "stabilizer_left")
+    d_stiffness, _ = matrix_derivatives(stab, assembly)
+    for unit in stab.units:
+        dofs = assembly.unit_dofs(unit)
+        assert np.abs(d_stiffness[np.ix_(dofs, dofs)]).max() > 0.0
+
+
+def test_the_four_drivers_reach_the_same_optimum_that_an_independent_analysis_confirms():
+    problem = dsm_problem(targets=24.0, variables=VARIABLES[1:])
+    baseline = problem.evaluate(problem.initial)
+    assert baseline.violation > 0.0          # the baseline misses the target
+    results = {driver: run_driver(problem, driver) for driver in
+               ("slsqp", "trust-constr", "ipopt", "scp")}
+    masses = {driver: r.evaluation.mass for driver, r in results.items()}
+    assert all(r.feasible for r in results.values()), {d: r.message for d, r in
+                                                       results.items()}
+    best = min(masses.values())
+    assert max(masses.values()) <= 1.01 * best, masses
+    assert best < baseline.mass
+    # independent re-evaluation: the flutter analysis of the optimum model, own modes
+    optimum = results["slsqp"]
+    for point, speed in zip(problem.points, optimum.evaluation.speeds):
+        model = problem.build(optimum.values).with_setting(point.phi_st)
+        check = flutter_analysis(model, FlightCondition(1.0, 1.225, point.alpha, 0.0, {}),
+                                 FlutterSettings(n_modes=8, speed_max=60.0, n_speeds=60,
+                                                 tolerance=1e-6))
+        assert check.flutter_speed >= 24.0 * (1 - 1e-3)
+        assert check.flutter_speed == pytest.approx(speed, rel=1e-4)
+
+
+# ------------------------------------------------------------------ sizing studies
+
+from tdesign.cli import main  # noqa: E402
+
+STUDY_VARIABLES = [VARIABLES[1], VARIABLES[2], VARIABLES[3]]
+
+
+def sizing_study(directory: Path, name="sizing_test", **analysis) -> Path:
+    spec = {"kind": "sizing", "target_speed_mps": 22.0, "margin": 0.05,
+            "alpha_deg": [0.0, 4.0], "phi_st_deg": [6.0], "drivers": ["slsqp"],
+            "variables": STUDY_VARIABLES, "n_speeds": 30, **analysis}
+    study = {"name": name, "model": str(MODEL), "analysis": spec,
+             "settings": {"n_modes": 8}}
+    path = directory / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(study, sort_keys=False))
+    return path
+
+
+def test_sizing_study_writes_tables_report_and_an_optimum_model_that_reevaluates(tmp_path,
+                                                                                 capsys):
+    path = sizing_study(tmp_path, drivers=["slsqp", "scp"], deformed_drivers=["slsqp"])
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out)]) == 0
+    runs = __import__("pandas").read_csv(out / "sizing_runs.csv")
+    assert list(runs.run) == ["slsqp_initial", "scp_initial", "slsqp_deformed"]
+    assert runs.feasible.all() and (runs.mass_kg < runs.baseline_mass_kg).all()
+    initial = runs.set_index("run").mass_kg
+    assert abs(initial["scp_initial"] / initial["slsqp_initial"] - 1) < 0.01
+    for name in ("sizing_designs", "sizing_constraints", "sizing_history",
+                 "sizing_mass_breakdown"):
+        assert (out / f"{name}.csv").stat().st_size > 50
+    report = (out / "report.md").read_text()
+    assert "deformed vs initial geometry" in report and "sizing_boundary.png" in report
+    for figure in ("sizing_boundary", "sizing_history", "sizing_mass"):
+        assert (out / "figures" / f"{figure}.png").stat().st_size > 5000
+    # the optimum model file, re-evaluated independently with `tdesign flutter`
+    optimum = yaml.safe_load((out / "optimum_model.yaml").read_text())
+    assert optimum["structure"]["units"][0]["spar"]["height_m"] != 0.0069
+    constraints = __import__("pandas").read_csv(out / "sizing_constraints.csv")
+    deformed = constraints[constraints.run == "slsqp_deformed"]
+    capsys.readouterr()
+    for row in deformed.itertuples():
+        code = main(["flutter", str(out / "optimum_model.yaml"), "--alpha-deg",
+                     str(row.alpha_deg), "--phi-st-deg", str(row.phi_st_deg), "--modes", "8",
+                     "--deformed", "--speed-max", "40", "--speeds", "40", "--json"])
+        assert code == 0
+        result = json.loads(capsys.readouterr().out)
+        assert result["flutter_speed_mps"] >= 22.0 * 1.05 * (1 - 2e-3), row
+        assert result["flutter_speed_mps"] == pytest.approx(row.optimum_speed_mps, rel=2e-3)
+
+
+def test_an_unreachable_target_is_reported_infeasible_with_the_binding_points(tmp_path):
+    path = sizing_study(tmp_path, target_speed_mps=80.0, margin=0.0, speed_max_mps=130.0,
+                        variables=[VARIABLES[2]], max_iterations=15, basis_updates=2)
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out)]) == 0
+    record = next(json.loads(p.read_text()) for p in (out / "cases").glob("*.json"))
+    assert record["status"] == "infeasible"
+    assert record["message"].startswith("infeasible: no design within the bounds reaches 80")
+    assert "alpha +4 / phi_st +6 deg" in record["message"]
+    assert record["outputs"]["binding_points"]
+
+
+def test_an_interrupted_sizing_run_replays_its_evaluations(tmp_path):
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    path = sizing_study(tmp_path)
+    out = tmp_path / "killed"
+    process = subprocess.Popen([sys.executable, "-m", "tdesign.cli", "run", str(path), "--out",
+                                str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 240
+    log = None
+    while time.time() < deadline:
+        logs = list((out / "cases").glob("*.evaluations.jsonl")) if (out / "cases").exists() \
+            else []
+        if logs and len(logs[0].read_text().splitlines()) >= 6:
+            log = logs[0]
+            break
+        time.sleep(0.05)
+    os.kill(process.pid, signal.SIGKILL)
+    process.wait()
+    assert log is not None and not list((out / "cases").glob("*[0-9a-f].json"))
+    kept = len(log.read_text().splitlines())
+    assert main(["run", str(path), "--out", str(out)]) == 0
+    resumed = next(json.loads(p.read_text()) for p in (out / "cases").glob("*[0-9a-f].json"))
+    reference_out = tmp_path / "uninterrupted"
+    assert main(["run", str(path), "--out", str(reference_out)]) == 0
+    reference = next(json.loads(p.read_text())
+                     for p in (reference_out / "cases").glob("*[0-9a-f].json"))
+    outputs, expected = resumed["outputs"], reference["outputs"]
+    assert outputs["evaluations"] <= expected["evaluations"] - kept + 1
+    assert outputs["mass_kg"] == pytest.approx(expected["mass_kg"], rel=1e-9)
+    assert outputs["designs_evaluated"] == expected["designs_evaluated"]
+
+
+@pytest.mark.parametrize("change, field", [
+    ({"variables": [{"path": "structure.units.fin.rigid_sections[0].mass_kg", "min": 0.1,
+                     "max": 1.0}]}, "analysis.variables[0].path"),
+    ({"variables": [{"path": "structure.units.fin.spar.height_m", "min": 0.01, "max": 0.02}]},
+     "analysis.variables[0].initial"),
+    ({"variables": [{"path": "structure.units.fin.spar.height_m", "paths": ["x"], "min": 0.001,
+                     "max": 0.02}]}, "analysis.variables[0]"),
+    ({"speed_max_mps": 20.0}, "analysis"),
+    ({"drivers": ["newton"]}, "analysis.drivers[0]"),
+])
+def test_bad_sizing_input_is_one_line_naming_the_field(change, field, tmp_path, capsys):
+    path = sizing_study(tmp_path, **change)
+    assert main(["validate", str(path)]) == 2
+    error = capsys.readouterr().err.strip().splitlines()
+    assert len(error) == 1 and str(path) in error[0] and field in error[0], error
