@@ -16,6 +16,7 @@ analysis:
   phi_st_deg: [-6.0, 0.0, 6.0]
   drivers: [slsqp, trust-constr, ipopt, scp]
   deformed_drivers: [slsqp]
+  basis_updates: 12
   variables:
     - {name: fin_spar_width, path: structure.units.fin.spar.width_m, min: 0.03, max: 0.2}
     - {name: fin_spar_height, path: structure.units.fin.spar.height_m, min: 0.004, max: 0.015}
