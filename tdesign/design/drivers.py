@@ -75,7 +75,7 @@ class _Scaled:
                  observer: Callable[[dict], None] | None) -> None:
         self.problem, self.history, self.basis, self.observer = problem, history, basis, observer
         self.span = problem.upper - problem.lower
-        self.mass0 = problem.evaluate(problem.initial).mass
+        self.mass0 = problem.mass(problem.initial)
 
     def values(self, u) -> np.ndarray:
         return self.problem.lower + np.clip(np.asarray(u, dtype=float), 0.0, 1.0) * self.span

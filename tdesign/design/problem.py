@@ -235,6 +235,11 @@ class SizingProblem:
         return digest.hexdigest()[:24]
 
     # -- evaluation ---------------------------------------------------------------------
+    def mass(self, values) -> float:
+        """Total mass [kg] of design ``values`` (no flutter analysis)."""
+        model = self.build(np.asarray(values, dtype=float))
+        return float(mass_breakdown(assemble(model.structure))["total_kg"].sum())
+
     def evaluate(self, values) -> DesignEvaluation:
         """Mass, critical speeds and their derivatives at design ``values`` (cached)."""
         values = np.asarray(values, dtype=float)

@@ -197,7 +197,7 @@ def run_sizing(data: dict, source: str, spec: dict, run: dict, settings: dict,
     names = tuple(variable_name(v) for v in variables)
     problem = SizingProblem(build, parameters, lower, upper, initial, points,
                             problem_settings, names, cache=EvaluationLog(checkpoint))
-    baseline = problem.with_basis(initial).evaluate(initial)
+    baseline = problem.evaluate(initial)         # on the baseline's own modes
     result = run_driver(problem, run["driver"], DriverSettings(
         max_iterations=spec["max_iterations"], basis_updates=spec["basis_updates"]))
     optimum = result.evaluation
