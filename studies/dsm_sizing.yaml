@@ -2,7 +2,7 @@
 # Eight design variables (spar sections of fin and stabilizer, the rudder and elevator
 # actuator springs, balance masses on both controls); the requirement holds at every point
 # of a 3 x 3 envelope of angle of attack and stabilizer setting.  The baseline model misses
-# it (lowest critical speed about 17.7 m/s at alpha +4, phi_st +6 deg).  Four drivers size on
+# it (lowest critical speed about 17.7 m/s at alpha +4, phi_st +6 deg).  Three drivers size on
 # the initial geometry; SLSQP sizes again with the static aeroelastic deformation included,
 # and the report compares the two optima.
 name: dsm_sizing
@@ -14,7 +14,9 @@ analysis:
   margin: 0.05
   alpha_deg: [-4.0, 0.0, 4.0]
   phi_st_deg: [-6.0, 0.0, 6.0]
-  drivers: [slsqp, trust-constr, ipopt, scp]
+  # trust-constr is available too; on these 8 variables it needs several hundred evaluations
+  # and stops short of the optimum within its budget (see the README's benchmarks)
+  drivers: [slsqp, ipopt, scp]
   deformed_drivers: [slsqp]
   basis_updates: 12
   variables:
