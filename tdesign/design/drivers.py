@@ -30,7 +30,7 @@ from .problem import DesignEvaluation, SizingProblem, mass_hessian
 
 DRIVERS = ("slsqp", "trust-constr", "ipopt", "scp")
 FEASIBILITY = 1e-4      # a constraint counts as met at V >= (1 - 1e-4) V_req
-BUFFER = 2e-4           # drivers aim at V >= (1 + 2e-4) V_req
+BUFFER = 1e-3           # drivers aim at V >= (1 + 1e-3) V_req: a basis refresh moves V by ~5e-4
 
 
 @dataclass(frozen=True)
