@@ -15,36 +15,18 @@ import argparse
 import time
 from pathlib import Path
 
-import numpy as np
-
 from tdesign.design.drivers import DriverSettings, run_driver
-from tdesign.design.problem import EnvelopePoint, SizingProblem, SizingSettings
-from tdesign.study.model_file import model_from_data
-from tdesign.study.overrides import apply_overrides
-from tdesign.study.sizing import design_overrides, resolve_variables
+from tdesign.design.problem import SizingProblem
+from tdesign.study.sizing import sizing_problem
 from tdesign.study.study_file import load_study
 
 STUDY = Path(__file__).parents[1] / "studies" / "dsm_sizing.yaml"
 
 
 def problem_of(study, deformed: bool) -> SizingProblem:
-    analysis, settings = study.spec.analysis, study.spec.settings
-    data = study.model_data
-    parameters, lower, upper, initial = resolve_variables(data, analysis.variables,
-                                                          study.model.unit_families)
-
-    def build(values):
-        return model_from_data(apply_overrides(data, design_overrides(analysis.variables,
-                                                                      values)),
-                               study.model_path).aeroelastic()
-
-    points = tuple(EnvelopePoint(np.radians(a), np.radians(p)) for p in analysis.phi_st_deg
-                   for a in analysis.alpha_deg)
-    return SizingProblem(build, parameters, lower, upper, initial, points, SizingSettings(
-        target_speed=analysis.target_speed_mps, margin=analysis.margin,
-        speed_max=analysis.speed_max_mps, n_speeds=analysis.n_speeds, n_modes=settings.n_modes,
-        damping=settings.damping, density=settings.density_kgpm3,
-        linearization=analysis.linearization, deformed=deformed, tolerance=settings.tolerance))
+    return sizing_problem(study.model_data, study.model_path,
+                          study.spec.analysis.model_dump(mode="json"),
+                          study.spec.settings.model_dump(mode="json"), deformed)[0]
 
 
 def main() -> None:

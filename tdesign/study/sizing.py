@@ -167,13 +167,11 @@ class EvaluationLog(MutableMapping):
         return len(self.entries)
 
 
-def run_sizing(data: dict, source: str, spec: dict, run: dict, settings: dict,
-               checkpoint: str | None) -> dict:
-    """One sizing run (``run``: driver and geometry) of a sizing analysis ``spec``."""
-    from ..design.drivers import DriverSettings, run_driver
+def sizing_problem(data: dict, source: str, spec: dict, settings: dict, deformed: bool,
+                   cache: MutableMapping | None = None):
+    """The :class:`SizingProblem` of a sizing analysis ``spec`` (its JSON dump) on model
+    ``data``, with the study's ``settings`` (JSON dump); also returns the variable specs."""
     from ..design.problem import EnvelopePoint, SizingProblem, SizingSettings
-    from ..structure.assembly import assemble
-    from ..structure.modes import mass_breakdown
     from .model_file import model_from_data
     from .study_file import DesignVariableSpec
 
@@ -193,10 +191,25 @@ def run_sizing(data: dict, source: str, spec: dict, run: dict, settings: dict,
         speed_max=spec.get("speed_max_mps"), n_speeds=spec["n_speeds"],
         n_modes=settings["n_modes"], damping=settings["damping"],
         density=settings["density_kgpm3"], linearization=spec["linearization"],
-        deformed=run["geometry"] == "deformed", tolerance=settings["tolerance"])
+        deformed=deformed, tolerance=settings["tolerance"])
     names = tuple(variable_name(v) for v in variables)
-    problem = SizingProblem(build, parameters, lower, upper, initial, points,
-                            problem_settings, names, cache=EvaluationLog(checkpoint))
+    return SizingProblem(build, parameters, lower, upper, initial, points, problem_settings,
+                         names, cache=cache), variables
+
+
+def run_sizing(data: dict, source: str, spec: dict, run: dict, settings: dict,
+               checkpoint: str | None) -> dict:
+    """One sizing run (``run``: driver and geometry) of a sizing analysis ``spec``."""
+    from ..design.drivers import DriverSettings, run_driver
+    from ..structure.assembly import assemble
+    from ..structure.modes import mass_breakdown
+
+    problem, variables = sizing_problem(data, source, spec, settings,
+                                        run["geometry"] == "deformed",
+                                        EvaluationLog(checkpoint))
+    build, points, initial = problem.build, problem.points, problem.initial
+    lower, upper, names = problem.lower, problem.upper, problem.names
+    problem_settings = problem.settings
     baseline = problem.evaluate(initial)         # on the baseline's own modes
     result = run_driver(problem, run["driver"], DriverSettings(
         max_iterations=spec["max_iterations"], basis_updates=spec["basis_updates"]))
