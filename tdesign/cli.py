@@ -294,6 +294,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
         print(f"  lowest flutter speed {summary['lowest_flutter_speed_mps']:.3f} m/s "
               f"(case {row.case}: alpha {row.alpha_deg:g} deg, phi_st {row.phi_st_deg:g} deg, "
               f"{row.critical_mode})")
+    for sweep, front in summary.get("fronts", {}).items():
+        knee = front["knee_epsilon"]
+        print(f"  {sweep.replace('_', ' ')} front: {front['on_front']} of {front['points']} "
+              f"points on the front, {front['infeasible']} infeasible, mass "
+              f"{front['mass_kg'][0]:.4g} ... {front['mass_kg'][1]:.4g} kg"
+              + (f", knee at {knee:g}" if knee is not None else ""))
     for path in (*result.files, *[w for w in written if w.suffix in (".html", ".md")]):
         print(f"  wrote {path}")
     failed = result.table[result.table.status == "error"]

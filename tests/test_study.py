@@ -53,6 +53,14 @@ def coarse_copy(study_path: Path, directory: Path) -> Path:
     if analysis.get("kind") == "sizing":      # one quick driver, the variables as written
         analysis.update(drivers=analysis["drivers"][:1], deformed_drivers=[],
                         max_iterations=8, basis_updates=1, n_speeds=12)
+    if analysis.get("kind") == "pareto":      # two points of each front, one chain
+        analysis.update(max_iterations=8, basis_updates=1, n_speeds=12, chains=1,
+                        repair_rounds=1)
+        if analysis.get("required_speeds_mps"):
+            analysis["required_speeds_mps"] = analysis["required_speeds_mps"][-2:]
+        if analysis.get("actuator_sweep"):
+            analysis["actuator_sweep"]["max_nmprad"] = analysis["actuator_sweep"][
+                "max_nmprad"][-2:]
     study.setdefault("executor", {})["workers"] = 1
     path = directory / study_path.name
     path.write_text(yaml.safe_dump(study, sort_keys=False))
@@ -65,7 +73,8 @@ def test_every_study_of_the_repository_runs(name, tmp_path, capsys):
     out = tmp_path / "out"
     assert main(["run", str(path), "--out", str(out)]) == 0, capsys.readouterr().err
     table = pd.read_csv(out / "results.csv")
-    # a sizing cut down to eight iterations on six modes may end short of its target
+    # a sizing (or Pareto) run cut down to eight iterations on six modes may end short of
+    # its target
     assert len(table) >= 1 and set(table.status) <= {"ok", "no_flutter", "diverged",
                                                      "infeasible"}
     assert (out / "report.html").exists() and (out / "report.md").exists()

@@ -268,8 +268,10 @@ def _scp(scaled: _Scaled, start: np.ndarray, low: np.ndarray, high: np.ndarray,
 
 def run_driver(problem: SizingProblem, driver: str,
                settings: DriverSettings = DriverSettings(),
-               observer: Callable[[dict], None] | None = None) -> DriverResult:
-    """Size with ``driver`` (one of :data:`DRIVERS`).
+               observer: Callable[[dict], None] | None = None,
+               start: np.ndarray | None = None) -> DriverResult:
+    """Size with ``driver`` (one of :data:`DRIVERS`), from ``start`` (n,), default the
+    problem's initial design (the baseline, which also scales the mass).
 
     The reduced model is accurate near the design whose modes span its basis, so each pass
     runs the driver within move limits (``settings.move_limit`` of each variable's range
@@ -281,9 +283,11 @@ def run_driver(problem: SizingProblem, driver: str,
     if driver not in DRIVERS:
         raise ValueError(f"unknown driver {driver!r}")
     history: list = []
-    current = problem
     span = problem.upper - problem.lower
-    start = (problem.initial - problem.lower) / span
+    # the first basis: the modes of the design the driver starts from
+    current = problem if start is None else problem.with_basis(np.asarray(start, dtype=float))
+    start = ((problem.initial if start is None else np.asarray(start, dtype=float))
+             - problem.lower) / span
     move = settings.move_limit
     previous_mass = None
     message = ""

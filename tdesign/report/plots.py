@@ -229,3 +229,101 @@ def mass_breakdown_figure(breakdown: pd.DataFrame) -> Figure:
     axes.tick_params(axis="x", labelrotation=20)
     axes.legend(fontsize=8)
     return figure
+
+
+SWEEP_AXES = {"required_speed": "required flutter speed [m/s]",
+              "actuator_bound": "actuator stiffness bound [N m/rad]"}
+
+
+def pareto_front_figure(front: pd.DataFrame, baselines: dict[str, tuple[float, float]]
+                        ) -> Figure:
+    """Minimum mass against each sweep's epsilon: the front, dominated and infeasible points,
+    the knee and the baseline design.
+
+    ``front``: rows with ``sweep``, ``epsilon``, ``mass_kg``, ``feasible``, ``on_front``,
+    ``knee``; ``baselines``: {sweep: (epsilon of the baseline design, its mass in kg)}.
+    """
+    sweeps = list(dict.fromkeys(front["sweep"]))
+    figure, axes_list = plt.subplots(1, len(sweeps), figsize=(5.2 * len(sweeps), 4.2),
+                                     layout="constrained", squeeze=False)
+    for axes, sweep in zip(axes_list[0], sweeps):
+        rows = front[front["sweep"] == sweep].sort_values("epsilon")
+        on = rows[rows["on_front"].astype(bool)]
+        beaten = rows[rows["feasible"].astype(bool) & ~rows["on_front"].astype(bool)]
+        failed = rows[~rows["feasible"].astype(bool)]
+        axes.plot(on["epsilon"], on["mass_kg"], "o-", color="C0", label="front")
+        if len(beaten):
+            axes.plot(beaten["epsilon"], beaten["mass_kg"], "o", color="0.6",
+                      label="dominated")
+        if len(failed):
+            low = rows["mass_kg"].min() if rows["mass_kg"].notna().any() else 0.0
+            axes.plot(failed["epsilon"], failed["mass_kg"].fillna(low), "x", color="r",
+                      markersize=9, label="infeasible / failed")
+        knees = rows[rows["knee"].astype(bool)]
+        if len(knees):
+            axes.plot(knees["epsilon"], knees["mass_kg"], "*", color="C1", markersize=16,
+                      label="knee")
+        if sweep in baselines:
+            x, mass = baselines[sweep]
+            axes.plot([x], [mass], "s", color="k", markersize=8, label="baseline")
+        axes.set(xlabel=SWEEP_AXES.get(sweep, sweep), ylabel="minimum mass [kg]",
+                 title=f"{sweep.replace('_', ' ')} front")
+        axes.grid(True, alpha=0.3)
+        axes.legend(fontsize=8)
+    return figure
+
+
+def pareto_boundary_figure(constraints: pd.DataFrame, sweep: str) -> Figure:
+    """Critical speed over the envelope for every design of one sweep (colour: epsilon),
+    the baseline dashed and each design's required speed dotted.
+
+    ``constraints``: rows with ``sweep``, ``epsilon``, ``alpha_deg``, ``phi_st_deg``,
+    ``optimum_speed_mps``, ``baseline_speed_mps``, ``required_speed_mps``.
+    """
+    rows = constraints[constraints["sweep"] == sweep]
+    settings = sorted(rows["phi_st_deg"].unique())
+    values = sorted(rows["epsilon"].unique())
+    colours = plt.get_cmap("viridis")
+    figure, axes_list = plt.subplots(1, len(settings), figsize=(4.2 * len(settings), 4),
+                                     layout="constrained", squeeze=False, sharey=True)
+    for axes, phi in zip(axes_list[0], settings):
+        at = rows[rows["phi_st_deg"] == phi]
+        first = at[at["epsilon"] == values[-1]].sort_values("alpha_deg")
+        axes.plot(first["alpha_deg"], first["baseline_speed_mps"], "k--", marker="s",
+                  label="baseline")
+        for position, epsilon in enumerate(values):
+            colour = colours(position / max(len(values) - 1, 1))
+            group = at[at["epsilon"] == epsilon].sort_values("alpha_deg")
+            axes.plot(group["alpha_deg"], group["optimum_speed_mps"], marker="o",
+                      color=colour, label=f"{epsilon:g}")
+            axes.axhline(float(group["required_speed_mps"].iloc[0]), color=colour,
+                         linestyle=":", linewidth=1)
+        axes.set(xlabel="alpha [deg]", title=f"phi_st = {phi:g} deg")
+        axes.grid(True, alpha=0.3)
+    axes_list[0][0].set_ylabel("critical speed [m/s]")
+    axes_list[0][-1].legend(fontsize=7, title=SWEEP_AXES.get(sweep, sweep).split(" [")[0],
+                            title_fontsize=7)
+    return figure
+
+
+def pareto_trends_figure(designs: pd.DataFrame, bounds: dict[str, tuple[float, float]]
+                         ) -> Figure:
+    """Each design variable along each front, as the fraction of its range it uses.
+
+    ``designs``: rows with ``sweep``, ``epsilon`` and one column per variable;
+    ``bounds``: {variable: (lower, upper)}.
+    """
+    sweeps = list(dict.fromkeys(designs["sweep"]))
+    figure, axes_list = plt.subplots(1, len(sweeps), figsize=(5.2 * len(sweeps), 4.2),
+                                     layout="constrained", squeeze=False)
+    for axes, sweep in zip(axes_list[0], sweeps):
+        rows = designs[designs["sweep"] == sweep].sort_values("epsilon")
+        for name, (lower, upper) in bounds.items():
+            axes.plot(rows["epsilon"], (rows[name] - lower) / (upper - lower), marker=".",
+                      label=name)
+        axes.set(xlabel=SWEEP_AXES.get(sweep, sweep), ylabel="(x - lower) / (upper - lower)",
+                 title=f"design variables along the {sweep.replace('_', ' ')} front",
+                 ylim=(-0.05, 1.05))
+        axes.grid(True, alpha=0.3)
+        axes.legend(fontsize=7)
+    return figure

@@ -14,8 +14,10 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from .plots import (envelope_figures, mass_breakdown_figure, polar_figure, sizing_boundary_figure,
-                    sizing_history_figure, static_figure, sweep_figure, vg_figure)
+from .plots import (envelope_figures, mass_breakdown_figure, pareto_boundary_figure,
+                    pareto_front_figure, pareto_trends_figure, polar_figure,
+                    sizing_boundary_figure, sizing_history_figure, static_figure, sweep_figure,
+                    vg_figure)
 
 
 def _records(out: Path) -> dict[str, dict]:
@@ -126,6 +128,58 @@ def _sizing_section(out: Path, save) -> tuple[list[str], list[tuple[str, pd.Data
     return lines, tables
 
 
+def _pareto_section(out: Path, save) -> tuple[list[str], list[tuple[str, pd.DataFrame]]]:
+    """Front, envelope boundaries and variable trends of a Pareto study, and the table a
+    reviewer pastes into a design note."""
+    front = pd.read_csv(out / "pareto.csv")
+    lines, tables = [], []
+    if not len(front):
+        return ["no front point finished"], tables
+    baselines = {}
+    for sweep, rows in front.groupby("sweep", sort=False):
+        known = rows.dropna(subset=["baseline_epsilon"])
+        if len(known):
+            baselines[sweep] = (float(known.baseline_epsilon.iloc[-1]),
+                                float(known.baseline_mass_kg.iloc[-1]))
+        on = rows[rows.on_front.astype(bool)].sort_values("epsilon")
+        knee = rows[rows.knee.astype(bool)]
+        text = (f"{sweep.replace('_', ' ')} front: {len(on)} of {len(rows)} points on the "
+                f"front, {int((~rows.feasible.astype(bool)).sum())} infeasible, "
+                f"{int(rows.dominated.astype(bool).sum())} dominated")
+        if len(on) >= 2:
+            first, last = on.iloc[0], on.iloc[-1]
+            slope = (last.mass_kg - first.mass_kg) / (last.epsilon - first.epsilon)
+            unit = "m/s" if sweep == "required_speed" else "N m/rad"
+            text += (f"; mass {first.mass_kg:.4g} -> {last.mass_kg:.4g} kg over "
+                     f"{first.epsilon:g} -> {last.epsilon:g} {unit} ({slope:+.4g} kg per {unit}"
+                     " on average)")
+        if len(knee):
+            text += f"; knee at {knee.epsilon.iloc[0]:g} ({knee.mass_kg.iloc[0]:.4g} kg)"
+        lines.append(text)
+    save(pareto_front_figure(front, baselines), "pareto_front",
+         "Pareto fronts: minimum mass against each requirement (baseline marked)")
+    constraints_path = out / "pareto_constraints.csv"
+    if constraints_path.exists() and constraints_path.stat().st_size > 1:
+        constraints = pd.read_csv(constraints_path)
+        for sweep in dict.fromkeys(constraints.sweep):
+            save(pareto_boundary_figure(constraints, sweep), f"pareto_boundary_{sweep}",
+                 f"Critical speed over the envelope along the {sweep.replace('_', ' ')} front")
+    designs_path = out / "pareto_designs.csv"
+    if designs_path.exists() and designs_path.stat().st_size > 1:
+        designs = pd.read_csv(designs_path)
+        study = yaml.safe_load((out / "study.yaml").read_text())
+        bounds = {v.get("name") or v.get("path") or v["paths"][0]: (v["min"], v["max"])
+                  for v in study["analysis"]["variables"]}
+        save(pareto_trends_figure(designs, bounds), "pareto_trends",
+             "Design variables along the fronts (fraction of each range)")
+        tables.append(("Front designs", designs))
+    note = front[["sweep", "epsilon", "required_flutter_speed_mps", "mass_kg",
+                  "mass_change_pct", "feasible", "on_front", "knee", "binding_points",
+                  "model_yaml"]]
+    tables.insert(0, ("Front points (for the design note)", note))
+    return lines, tables
+
+
 def _deformed_comparison(runs: pd.DataFrame, constraints: pd.DataFrame) -> list[str]:
     """How the deformed-geometry optimum differs from the initial-geometry one."""
     lines = []
@@ -203,6 +257,8 @@ def write_report(out_dir: str | Path, formats: tuple[str, ...] = ("html", "markd
     sizing_lines, sizing_tables = [], []
     if kind == "sizing":
         sizing_lines, sizing_tables = _sizing_section(out, save)
+    if kind == "pareto":
+        sizing_lines, sizing_tables = _pareto_section(out, save)
 
     shown = table.drop(columns=[c for c in ("key", "message") if c in table])
     counts = table.status.value_counts().to_dict()

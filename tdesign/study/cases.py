@@ -105,6 +105,11 @@ def make_cases(study: LoadedStudy) -> list[Case]:
             (d, "deformed") for d in analysis.deformed_drivers]
         for driver, geometry in runs:
             raw.append(("sizing", {"driver": driver, "geometry": geometry, "sizing": spec}, {}))
+    elif analysis.kind == "pareto":
+        from .pareto import chain_points
+
+        return [pareto_case(study, point, index)
+                for index, point in enumerate(chain_points(analysis.model_dump(mode="json")))]
     elif analysis.kind == "sweep":
         if analysis.design == "full_factorial":
             grids = [[(p.path, v) for v in p.values] for p in analysis.parameters]
@@ -121,6 +126,20 @@ def make_cases(study: LoadedStudy) -> list[Case]:
     return [Case(index=i, kind=kind, parameters=parameters, overrides=overrides,
                  key=_key(study, kind, parameters, overrides))
             for i, (kind, parameters, overrides) in enumerate(raw)]
+
+
+def pareto_case(study: LoadedStudy, point, index: int) -> Case:
+    """The case of one front point (a :class:`~.pareto.FrontPoint`) of a Pareto study; its
+    key names the run it warm-starts from, not that run's design, so it is known before."""
+    from .pareto import point_spec
+
+    spec = study.spec.analysis.model_dump(mode="json")
+    parameters = {"sweep": point.sweep, "point": point.point, "epsilon": point.epsilon,
+                  "round": point.round, "warm_start": None if point.warm_start is None else
+                  list(point.warm_start), "driver": spec["driver"], "geometry": spec["geometry"],
+                  "sizing": point_spec(spec, point)}
+    return Case(index=index, kind="pareto", parameters=parameters,
+                key=_key(study, "pareto", parameters, {}))
 
 
 def case_payload(study: LoadedStudy, case: Case, checkpoint_dir: str | None = None) -> dict:
@@ -358,11 +377,12 @@ def evaluate_case(payload: dict) -> dict:
                 record = _aero(loaded, parameters)
             elif kind == "calibration":
                 record = _calibrate(data, payload["model_path"], parameters, settings)
-            elif kind == "sizing":
+            elif kind in ("sizing", "pareto"):
                 from .sizing import run_sizing
 
                 record = run_sizing(data, payload["model_path"], parameters["sizing"],
-                                    parameters, settings, payload.get("checkpoint"))
+                                    {**parameters, "start": payload.get("start")}, settings,
+                                    payload.get("checkpoint"))
             else:
                 model = loaded.aeroelastic()
                 if kind == "modes":

@@ -7,7 +7,7 @@ compiled-kernel thread pool is ever forked), clusters from ``dask.distributed``.
 from __future__ import annotations
 
 import multiprocessing
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from typing import Callable, Iterable
 
 from ..errors import InputError
@@ -22,7 +22,10 @@ def _quiet_worker() -> None:
 
 
 def run_cases(payloads: Iterable[dict], workers: int = 1, scheduler: str | None = None,
-              on_result: Callable[[dict], None] = lambda record: None) -> None:
+              on_result: Callable[[dict], None] = lambda record: None, *,
+              after: dict[str, str] | None = None,
+              prepare: Callable[[dict, dict], dict] | None = None,
+              finished: dict[str, dict] | None = None) -> None:
     """Evaluate every payload and hand each finished record to ``on_result`` as it arrives.
 
     Parameters
@@ -30,10 +33,31 @@ def run_cases(payloads: Iterable[dict], workers: int = 1, scheduler: str | None 
     payloads : case payloads (see :func:`tdesign.study.cases.case_payload`).
     workers : local worker processes; 1 runs in this process (no pool, no server).
     scheduler : a Dask scheduler address; when given, the cases run on that cluster.
+    after : {key: key of the case it waits for}: a case starts once that one has finished
+        (a warm start); cases with nothing to wait for start at once, in parallel.
+    prepare : ``prepare(payload, record)`` completes a waiting payload from the finished
+        record of the case it waited for.
+    finished : records finished before this call (by key), for ``after``.
     """
-    payloads = list(payloads)
-    if not payloads:
+    pending = list(payloads)
+    if not pending:
         return
+    after = after or {}
+    done = dict(finished or {})
+    prepare = prepare or (lambda payload, record: payload)
+
+    def ready() -> list[dict]:
+        chosen = [p for p in pending if after.get(p["key"]) is None
+                  or after[p["key"]] in done]
+        for payload in chosen:
+            pending.remove(payload)
+        return [payload if after.get(payload["key"]) is None else
+                prepare(payload, done[after[payload["key"]]]) for payload in chosen]
+
+    def finish(record: dict) -> None:
+        done[record["key"]] = record
+        on_result(record)
+
     if scheduler:
         from distributed import Client, as_completed as dask_completed
 
@@ -43,19 +67,30 @@ def run_cases(payloads: Iterable[dict], workers: int = 1, scheduler: str | None 
             raise InputError(f"cannot reach the Dask scheduler at {scheduler} ({error})",
                              field="executor.scheduler") from None
         try:
-            futures = [client.submit(evaluate_case, payload, pure=False) for payload in payloads]
-            for future in dask_completed(futures):
-                on_result(future.result())
+            running = dask_completed([client.submit(evaluate_case, p, pure=False)
+                                      for p in ready()])
+            for future in running:
+                finish(future.result())
+                for payload in ready():
+                    running.add(client.submit(evaluate_case, payload, pure=False))
         finally:
             client.close()
-        return
-    if workers <= 1:
-        for payload in payloads:
-            on_result(evaluate_case(payload))
-        return
-    context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=workers, mp_context=context,
-                             initializer=_quiet_worker) as pool:
-        futures = [pool.submit(evaluate_case, payload) for payload in payloads]
-        for future in as_completed(futures):
-            on_result(future.result())
+    elif workers <= 1:
+        while pending:
+            batch = ready()
+            if not batch:
+                break
+            for payload in batch:
+                finish(evaluate_case(payload))
+    else:
+        context = multiprocessing.get_context("spawn")
+        with ProcessPoolExecutor(max_workers=workers, mp_context=context,
+                                 initializer=_quiet_worker) as pool:
+            running = {pool.submit(evaluate_case, p) for p in ready()}
+            while running:
+                complete, running = wait(running, return_when=FIRST_COMPLETED)
+                for future in complete:
+                    finish(future.result())
+                running |= {pool.submit(evaluate_case, p) for p in ready()}
+    if pending:
+        raise RuntimeError(f"{len(pending)} cases wait for cases that never ran")

@@ -25,6 +25,8 @@ SCALAR_OUTPUTS = {
              "Cn_yaw", "lift_N", "side_force_N", "drag_nearfield_N", "n_panels"),
     "modes": ("total_mass_kg",),
     "calibration": ("worst_error_pct", "unmatched", "evaluations", "rms_log_error"),
+    "pareto": ("feasible", "mass_kg", "min_speed_mps", "required_speed_mps", "evaluations",
+               "basis_updates"),
     "sizing": ("feasible", "mass_kg", "baseline_mass_kg", "mass_change_pct", "min_speed_mps",
                "required_speed_mps", "baseline_min_speed_mps", "evaluations",
                "designs_evaluated", "basis_updates", "static_solves"),
@@ -92,6 +94,7 @@ def run_study(study: LoadedStudy, output_dir: str | Path, *, workers: int | None
                Path(study.path).read_text(), fresh)
     cases = make_cases(study)
     finished = store.finished()
+    computed_before = set(finished)
     pending = [case for case in cases if case.key not in finished]
     executor = study.spec.executor
     workers = workers if workers is not None else executor.workers
@@ -104,8 +107,13 @@ def run_study(study: LoadedStudy, output_dir: str | Path, *, workers: int | None
         finished[record["key"]] = record
         report(record)
 
-    run_cases((case_payload(study, case, str(store.cases_dir)) for case in pending), workers,
-              scheduler, on_result)
+    if study.spec.analysis.kind == "pareto":
+        cases = _run_pareto(study, cases, store, finished, workers, scheduler, on_result,
+                            report)
+        pending = [case for case in cases if case.key not in computed_before]
+    else:
+        run_cases((case_payload(study, case, str(store.cases_dir)) for case in pending),
+                  workers, scheduler, on_result)
     table = pd.DataFrame([case_row(case, finished[case.key]) for case in cases])
     files = write_tables(study, out, table, [finished[c.key] for c in cases])
     if study.spec.analysis.kind == "calibration":
@@ -114,6 +122,10 @@ def run_study(study: LoadedStudy, output_dir: str | Path, *, workers: int | None
         from .sizing_output import write_sizing_outputs
 
         files.extend(write_sizing_outputs(study, out, [finished[c.key] for c in cases]))
+    if study.spec.analysis.kind == "pareto":
+        from .pareto_output import write_pareto_outputs
+
+        files.extend(write_pareto_outputs(study, out, [finished[c.key] for c in cases]))
     counts = table.status.value_counts().to_dict()
     summary = {"study": study.spec.name, "model": study.model.spec.name,
                "analysis": study.spec.analysis.kind, "tdesign_version": __version__,
@@ -125,10 +137,66 @@ def run_study(study: LoadedStudy, output_dir: str | Path, *, workers: int | None
             lowest = table.loc[speeds.idxmin()]
             summary["lowest_flutter_speed_mps"] = float(lowest.flutter_speed_mps)
             summary["lowest_flutter_case"] = int(lowest.case)
+    if study.spec.analysis.kind == "pareto" and (out / "pareto.csv").stat().st_size > 1:
+        front = pd.read_csv(out / "pareto.csv")
+        summary["fronts"] = {
+            sweep: {"points": len(rows), "on_front": int(rows.on_front.sum()),
+                    "infeasible": int((~rows.feasible).sum()),
+                    "mass_kg": [float(rows.mass_kg.min()), float(rows.mass_kg.max())],
+                    "knee_epsilon": (float(rows.epsilon[rows.knee].iloc[0])
+                                     if rows.knee.any() else None)}
+            for sweep, rows in front.groupby("sweep", sort=False)}
     summary_path = out / "summary.json"
     summary_path.write_text(json.dumps(summary, indent=2, default=str) + "\n")
     return StudyResult(output_dir=out, table=table, files=(*files, summary_path),
                        summary=summary, computed=len(pending), reused=len(cases) - len(pending))
+
+
+def _run_pareto(study: LoadedStudy, cases: list[Case], store: ResultsStore,
+                finished: dict, workers: int, scheduler: str | None, on_result,
+                progress) -> list[Case]:
+    """The chains of a Pareto study, then its repair rounds; returns every case run."""
+    from .cases import pareto_case
+    from .pareto import repair_points, best_run
+
+    spec = study.spec.analysis.model_dump(mode="json")
+    by_point = {(c.parameters["sweep"], c.parameters["point"], c.parameters["round"]): c
+                for c in cases}
+
+    def start_from(payload: dict, record: dict) -> dict:
+        # the warm start: the optimum of the run this one follows (the baseline if it failed)
+        variables = (record.get("outputs") or {}).get("variables")
+        return {**payload, "start": None if not variables else
+                [v["optimum"] for v in variables]}
+
+    def run(batch: list[Case]) -> None:
+        pending = [c for c in batch if c.key not in finished]
+        after = {}
+        for case in pending:
+            source = case.parameters["warm_start"]
+            if source is not None:
+                after[case.key] = by_point[(case.parameters["sweep"], *source)].key
+        run_cases((case_payload(study, c, str(store.cases_dir)) for c in pending), workers,
+                  scheduler, on_result, after=after, prepare=start_from, finished=finished)
+
+    run(cases)
+    for round_ in range(1, spec["repair_rounds"] + 1):
+        groups: dict = {}
+        for case in cases:
+            groups.setdefault((case.parameters["sweep"], case.parameters["point"]),
+                              []).append(finished[case.key])
+        results = {point: best_run(records) for point, records in groups.items()}
+        repairs = [pareto_case(study, point, len(cases) + i)
+                   for i, point in enumerate(repair_points(spec, results, round_))]
+        if not repairs:
+            break
+        by_point.update({(c.parameters["sweep"], c.parameters["point"], round_): c
+                         for c in repairs})
+        if isinstance(progress, Progress):
+            progress.total += sum(c.key not in finished for c in repairs)
+        cases = cases + repairs
+        run(repairs)
+    return cases
 
 
 def write_calibrated_model(study: LoadedStudy, out: Path, record: dict) -> Path:

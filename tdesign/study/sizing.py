@@ -199,7 +199,11 @@ def sizing_problem(data: dict, source: str, spec: dict, settings: dict, deformed
 
 def run_sizing(data: dict, source: str, spec: dict, run: dict, settings: dict,
                checkpoint: str | None) -> dict:
-    """One sizing run (``run``: driver and geometry) of a sizing analysis ``spec``."""
+    """One sizing run of a sizing analysis ``spec``.
+
+    ``run``: ``driver``, ``geometry`` and optionally ``start``, the design (n,) the driver
+    starts from (a warm start; clipped to the bounds) instead of the baseline.
+    """
     from ..design.drivers import DriverSettings, run_driver
     from ..structure.assembly import assemble
     from ..structure.modes import mass_breakdown
@@ -211,8 +215,10 @@ def run_sizing(data: dict, source: str, spec: dict, run: dict, settings: dict,
     lower, upper, names = problem.lower, problem.upper, problem.names
     problem_settings = problem.settings
     baseline = problem.evaluate(initial)         # on the baseline's own modes
+    start = None if run.get("start") is None else np.clip(run["start"], lower, upper)
     result = run_driver(problem, run["driver"], DriverSettings(
-        max_iterations=spec["max_iterations"], basis_updates=spec["basis_updates"]))
+        max_iterations=spec["max_iterations"], basis_updates=spec["basis_updates"]),
+        start=start)
     optimum = result.evaluation
     required = problem_settings.required_speed
     table = []

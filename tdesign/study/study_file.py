@@ -214,20 +214,12 @@ class DesignVariableSpec(Strict):
         return self
 
 
-class SizingAnalysisSpec(Strict):
-    """Minimum mass with the critical speed above the target over an alpha x phi_st grid."""
+class _EnvelopeSizingSpec(Strict):
+    """What sizing and Pareto studies share: variables, envelope, search and driver limits."""
 
-    kind: Literal["sizing"]
     variables: list[DesignVariableSpec] = Field(min_length=1, description="design variables")
-    target_speed_mps: PositiveNumber = Field(description="V_target (m/s)")
-    margin: Annotated[Number, Field(ge=0.0, lt=1.0)] = Field(
-        0.0, description="required V >= (1 + margin) V_target")
     alpha_deg: list[AngleDeg] = Field(min_length=1, description="envelope angles of attack")
     phi_st_deg: list[AngleDeg] = Field(min_length=1, description="envelope settings (deg)")
-    drivers: list[Driver] = Field(["slsqp"], min_length=1, description="slsqp, trust-constr, "
-                                  "ipopt, scp: each sizes on the initial geometry")
-    deformed_drivers: list[Driver] = Field(default_factory=list, description="drivers that "
-                                           "also size with the static deformation included")
     linearization: Linearization = Field("full", description="full or classical")
     speed_max_mps: PositiveNumber | None = Field(None, description="upper end of each "
                                                  "critical-speed search (default 1.5 V_req)")
@@ -236,33 +228,88 @@ class SizingAnalysisSpec(Strict):
     basis_updates: Annotated[int, Field(ge=0, le=20)] = Field(
         6, description="refreshes of the Ritz basis at the optimum, at most")
 
-    @model_validator(mode="after")
-    def _speeds(self) -> "SizingAnalysisSpec":
-        required = (1.0 + self.margin) * self.target_speed_mps
+    def _check_speed_max(self, required: float) -> None:
         if self.speed_max_mps is not None and self.speed_max_mps <= required:
             raise ValueError(f"speed_max_mps must exceed the required speed {required:g} m/s")
+
+
+class SizingAnalysisSpec(_EnvelopeSizingSpec):
+    """Minimum mass with the critical speed above the target over an alpha x phi_st grid."""
+
+    kind: Literal["sizing"]
+    target_speed_mps: PositiveNumber = Field(description="V_target (m/s)")
+    margin: Annotated[Number, Field(ge=0.0, lt=1.0)] = Field(
+        0.0, description="required V >= (1 + margin) V_target")
+    drivers: list[Driver] = Field(["slsqp"], min_length=1, description="slsqp, trust-constr, "
+                                  "ipopt, scp: each sizes on the initial geometry")
+    deformed_drivers: list[Driver] = Field(default_factory=list, description="drivers that "
+                                           "also size with the static deformation included")
+
+    @model_validator(mode="after")
+    def _speeds(self) -> "SizingAnalysisSpec":
+        self._check_speed_max((1.0 + self.margin) * self.target_speed_mps)
         if len(set(self.drivers)) != len(self.drivers):
             raise ValueError("drivers: each driver once")
         return self
 
 
-class ReservedAnalysisSpec(Strict):
-    """Kinds whose runner arrives with its own issue (pareto): refused clearly."""
+class ActuatorSweepSpec(Strict):
+    """The epsilon-constraint sweep on actuator stiffness: its upper bound, point by point."""
+
+    variables: list[str] = Field(min_length=1, description="names of the actuator-stiffness "
+                                 "variables the bound applies to")
+    max_nmprad: list[PositiveNumber] = Field(min_length=2, description="upper bounds (N m/rad)")
+
+
+class ParetoAnalysisSpec(_EnvelopeSizingSpec):
+    """Epsilon-constraint fronts: minimum mass against the required speed and against an
+    upper bound on actuator stiffness; each point a sizing run warm-started from a
+    neighbour."""
 
     kind: Literal["pareto"]
+    required_speeds_mps: list[PositiveNumber] | None = Field(
+        None, min_length=2, description="the required flutter speeds of the mass-vs-speed "
+        "front (m/s; no margin applied)")
+    actuator_sweep: ActuatorSweepSpec | None = Field(
+        None, description="the mass-vs-actuator-bound front, at (1 + margin) target_speed")
+    target_speed_mps: PositiveNumber | None = Field(None, description="V_target of the "
+                                                    "actuator sweep (m/s)")
+    margin: Annotated[Number, Field(ge=0.0, lt=1.0)] = Field(
+        0.0, description="actuator sweep: required V >= (1 + margin) V_target")
+    driver: Driver = Field("slsqp", description="the driver of every front point")
+    geometry: Geometry = Field("initial", description="initial or deformed (static "
+                               "deformation included)")
+    chains: Annotated[int, Field(ge=1, le=64)] = Field(
+        2, description="warm-start chains per sweep, run in parallel")
+    repair_rounds: Annotated[int, Field(ge=0, le=5)] = Field(
+        2, description="re-runs of points that a harder point's design beats")
 
-    @model_validator(mode="before")
-    @classmethod
-    def _refuse(cls, data):
-        kind = data.get("kind") if isinstance(data, dict) else None
-        raise ValueError(f"analysis kind {kind!r} is not available in this version of tdesign "
-                         "(it arrives with the Pareto work)")
+    @model_validator(mode="after")
+    def _sweeps(self) -> "ParetoAnalysisSpec":
+        if self.required_speeds_mps is None and self.actuator_sweep is None:
+            raise ValueError("give required_speeds_mps, actuator_sweep or both")
+        if self.required_speeds_mps is not None:
+            if len(set(self.required_speeds_mps)) != len(self.required_speeds_mps):
+                raise ValueError("required_speeds_mps: each speed once")
+            self._check_speed_max(max(self.required_speeds_mps))
+        if self.actuator_sweep is not None:
+            if self.target_speed_mps is None:
+                raise ValueError("actuator_sweep needs target_speed_mps")
+            self._check_speed_max((1.0 + self.margin) * self.target_speed_mps)
+            names = [v.name for v in self.variables]
+            for name in self.actuator_sweep.variables:
+                if name not in names:
+                    raise ValueError(f"actuator_sweep: no design variable named {name!r} "
+                                     f"(variables: {', '.join(str(n) for n in names)})")
+            if len(set(self.actuator_sweep.max_nmprad)) != len(self.actuator_sweep.max_nmprad):
+                raise ValueError("actuator_sweep.max_nmprad: each bound once")
+        return self
 
 
 AnalysisSpec = Annotated[Union[AeroAnalysisSpec, ModesAnalysisSpec, StaticAnalysisSpec,
                                FlutterAnalysisSpec, EnvelopeAnalysisSpec, SweepAnalysisSpec,
                                CalibrationAnalysisSpec, SizingAnalysisSpec,
-                               ReservedAnalysisSpec],
+                               ParetoAnalysisSpec],
                          Field(discriminator="kind")]
 
 
@@ -401,11 +448,15 @@ def load_study(path: str | Path) -> LoadedStudy:
                 raise document.error(f"makes the model invalid: {error.field}: "
                                      f"{error.message}",
                                      ("analysis", "parameters", index, "path")) from None
-    if analysis.kind == "sizing":
+    if analysis.kind in ("sizing", "pareto"):
         from .sizing import check_variables
 
         check_variables(data, analysis.variables, model.unit_families or {}, document,
                         str(model_path))
+    if analysis.kind == "pareto" and analysis.actuator_sweep is not None:
+        from .pareto import check_actuator_sweep
+
+        check_actuator_sweep(analysis, document)
     for index, target in enumerate(getattr(analysis, "frequencies", None) or []):
         for target_path, value in target.configuration.items():
             where = ("analysis", "frequencies", index, "configuration", target_path)

@@ -1,0 +1,209 @@
+"""Pareto fronts by epsilon constraints: planning the sizing runs and reading the front.
+
+Two sweeps, each a list of sizing runs that differ in one bound (epsilon):
+
+* ``required_speed``: minimum mass with every envelope point's critical speed above epsilon
+  (m/s); a higher epsilon is harder.
+* ``actuator_bound``: minimum mass at the study's required speed with the named actuator
+  stiffnesses below epsilon (N m/rad); a lower epsilon is harder.
+
+A harder point's optimum is a feasible design for every easier point, so the runs go in
+chains from the hardest point down, each warm-started from the optimum of the harder
+neighbour before it; ``chains`` such chains (contiguous slices of the sweep, each led by a run
+from the baseline) run in parallel.  Afterwards a point for which another point's design is
+feasible and lighter (a local optimum: always so when a harder point needs less mass) is
+re-run from that design, up to ``repair_rounds`` times; the lightest feasible run of each
+point is its result.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass
+
+import numpy as np
+
+SWEEPS = ("required_speed", "actuator_bound")
+EQUAL_MASS = 1e-4          # relative: masses closer than this count as equal
+FEASIBILITY = 1e-4         # as the drivers': V >= (1 - 1e-4) V_req counts as met
+
+
+@dataclass(frozen=True)
+class FrontPoint:
+    """One epsilon-constraint run: ``sweep``, ``point`` (position in the study's list),
+    ``epsilon`` (m/s or N m/rad), ``round`` (0: the chains; r > 0: repair round r) and the
+    run it starts from (``warm_start``: (point, round), or None for the baseline)."""
+
+    sweep: str
+    point: int
+    epsilon: float
+    round: int = 0
+    warm_start: tuple[int, int] | None = None
+
+    @property
+    def label(self) -> str:
+        return f"{self.sweep}_{self.point:02d}"
+
+
+def epsilons(spec: dict) -> dict[str, list[float]]:
+    """{sweep: its epsilon values as given} for the sweeps the study asks for."""
+    values = {}
+    if spec.get("required_speeds_mps"):
+        values["required_speed"] = [float(v) for v in spec["required_speeds_mps"]]
+    if spec.get("actuator_sweep"):
+        values["actuator_bound"] = [float(v) for v in spec["actuator_sweep"]["max_nmprad"]]
+    return values
+
+
+def hardest_first(sweep: str, values: list[float]) -> list[int]:
+    """Indices of ``values`` from the hardest point to the easiest."""
+    order = np.argsort(values, kind="stable")
+    return [int(i) for i in (order[::-1] if sweep == "required_speed" else order)]
+
+
+def chain_points(spec: dict) -> list[FrontPoint]:
+    """The round-0 runs: per sweep, ``chains`` contiguous slices of the hardest-first order,
+    each led by a run from the baseline and continued from the harder neighbour."""
+    points = []
+    for sweep, values in epsilons(spec).items():
+        order = hardest_first(sweep, values)
+        for chain in np.array_split(order, min(spec.get("chains", 2), len(order))):
+            previous = None
+            for index in chain:
+                points.append(FrontPoint(sweep, int(index), values[index], 0,
+                                         None if previous is None else (previous, 0)))
+                previous = int(index)
+    return points
+
+
+def point_spec(spec: dict, point: FrontPoint) -> dict:
+    """The sizing analysis (JSON dump) of one front point."""
+    sizing = copy.deepcopy(spec)
+    for name in ("required_speeds_mps", "actuator_sweep", "chains", "repair_rounds", "driver",
+                 "geometry"):
+        sizing.pop(name, None)
+    sizing["kind"] = "sizing"
+    if point.sweep == "required_speed":
+        sizing["target_speed_mps"], sizing["margin"] = point.epsilon, 0.0
+    else:
+        bounded = set(spec["actuator_sweep"]["variables"])
+        for variable in sizing["variables"]:
+            if variable.get("name") in bounded:
+                variable["max"] = min(variable["max"], point.epsilon)
+                if variable.get("initial") is not None:
+                    variable["initial"] = min(variable["initial"], variable["max"])
+    return sizing
+
+
+def required_speed(spec: dict, point: FrontPoint) -> float:
+    if point.sweep == "required_speed":
+        return point.epsilon
+    return (1.0 + spec["margin"]) * spec["target_speed_mps"]
+
+
+def best_run(records: list[dict]) -> dict | None:
+    """The run that stands for a point: the lightest feasible one, else the least violated."""
+    done = [r for r in records if r.get("outputs")]
+    feasible = [r for r in done if r["outputs"]["feasible"]]
+    if feasible:
+        return min(feasible, key=lambda r: r["outputs"]["mass_kg"])
+    if done:
+        return max(done, key=lambda r: r["outputs"]["min_speed_mps"])
+    return records[0] if records else None
+
+
+def meets(spec: dict, sweep: str, epsilon: float, outputs: dict) -> bool:
+    """Whether the design of a finished run (its ``outputs``) is feasible at another point
+    of ``sweep``: its lowest critical speed reaches that point's requirement and its bounded
+    actuators are within that point's bound."""
+    if not outputs or not outputs.get("feasible"):
+        return False
+    if sweep == "required_speed":
+        return outputs["min_speed_mps"] >= epsilon * (1.0 - FEASIBILITY)
+    bounded = set(spec["actuator_sweep"]["variables"])
+    return all(v["optimum"] <= epsilon * (1.0 + 1e-9) for v in outputs["variables"]
+               if v["name"] in bounded)
+
+
+def repair_points(spec: dict, results: dict[tuple[str, int], dict], round_: int
+                  ) -> list[FrontPoint]:
+    """Points to re-run in repair round ``round_``: each point for which another point's
+    design is feasible and lighter (or which found nothing feasible), warm-started from the
+    lightest such design.  A harder point's optimum always qualifies; an easier point's does
+    when it happens to meet the harder requirement too."""
+    repairs = []
+    for sweep, values in epsilons(spec).items():
+        for index, epsilon in enumerate(values):
+            record = results.get((sweep, index))
+            if record is None:
+                continue
+            here = record.get("outputs") or {}
+            candidates = [(results[(sweep, j)]["outputs"]["mass_kg"], j)
+                          for j in range(len(values)) if j != index and (sweep, j) in results
+                          and meets(spec, sweep, epsilon, results[(sweep, j)].get("outputs"))]
+            if not candidates:
+                continue
+            mass, source = min(candidates)
+            if here.get("feasible") and mass >= here["mass_kg"] * (1 - EQUAL_MASS):
+                continue
+            source_round = results[(sweep, source)]["inputs"]["parameters"]["round"]
+            repairs.append(FrontPoint(sweep, index, epsilon, round_, (source, source_round)))
+    return repairs
+
+
+def dominated(masses: np.ndarray, costs: np.ndarray, feasible: np.ndarray) -> np.ndarray:
+    """(n,) bool: point i is dominated when a feasible j is no heavier and asks no less
+    (``costs``: larger is a harder requirement), better in one of the two.
+
+    ``masses`` (n,) kg; ``costs`` (n,) the requirement, oriented so that larger is harder.
+    Infeasible points are neither dominated nor dominating (they are not on the front).
+    """
+    n = len(masses)
+    result = np.zeros(n, dtype=bool)
+    for i in range(n):
+        if not feasible[i]:
+            continue
+        for j in range(n):
+            if j == i or not feasible[j]:
+                continue
+            lighter = masses[j] < masses[i] * (1 - EQUAL_MASS)
+            same = abs(masses[j] - masses[i]) <= EQUAL_MASS * masses[i]
+            harder = costs[j] > costs[i]
+            if (lighter and costs[j] >= costs[i]) or (same and harder):
+                result[i] = True
+                break
+    return result
+
+
+def knee(masses: np.ndarray, costs: np.ndarray) -> int | None:
+    """Index of the knee of a front of at least three points: the point farthest from the
+    straight line between its two ends, both axes scaled to [0, 1]."""
+    if len(masses) < 3:
+        return None
+    m = (masses - masses.min()) / max(np.ptp(masses), 1e-300)
+    c = (costs - costs.min()) / max(np.ptp(costs), 1e-300)
+    order = np.argsort(c)
+    first, last = order[0], order[-1]
+    dx, dy = c[last] - c[first], m[last] - m[first]
+    distance = np.abs(dx * (m - m[first]) - dy * (c - c[first])) / max(np.hypot(dx, dy),
+                                                                      1e-300)
+    distance[[first, last]] = -1.0
+    best = int(np.argmax(distance))
+    return best if distance[best] > 1e-9 else None     # no knee on a straight front
+
+
+def check_actuator_sweep(analysis, document) -> None:
+    """Validate a Pareto study's actuator sweep against its variables (one-line errors)."""
+    sweep = analysis.actuator_sweep
+    variables = {v.name: v for v in analysis.variables}
+    for position, name in enumerate(sweep.variables):
+        variable = variables[name]
+        paths = variable.paths or [variable.path]
+        if not all(path.endswith("actuator_stiffness_nmprad") for path in paths):
+            raise document.error(f"{name!r} is not an actuator stiffness variable",
+                                 ("analysis", "actuator_sweep", "variables", position))
+        for index, bound in enumerate(sweep.max_nmprad):
+            if bound <= variable.min:
+                raise document.error(f"bound {bound:g} is not above the lower bound "
+                                     f"{variable.min:g} of {name!r}",
+                                     ("analysis", "actuator_sweep", "max_nmprad", index))

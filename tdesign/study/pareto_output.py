@@ -1,0 +1,115 @@
+"""Tables and model files of a Pareto study.
+
+``pareto`` (one row per front point: epsilon, required speed, mass, feasibility, whether it is
+dominated, the knee, binding envelope points, its model file), ``pareto_designs`` (the design
+variables of every point), ``pareto_constraints`` (per point and envelope point: the critical
+speed and its margin) and every point's design as a model file in ``pareto_models/``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .pareto import best_run, dominated, epsilons, knee
+from .sizing_output import write_optimum_model
+from .study_file import LoadedStudy
+
+
+def _where(points: list[dict], indices: list[int]) -> str:
+    return "; ".join(f"alpha {points[i]['alpha_deg']:+g} / phi_st {points[i]['phi_st_deg']:+g}"
+                     for i in indices)
+
+
+def _baseline_epsilon(spec: dict, sweep: str, outputs: dict) -> float:
+    """Where the baseline design sits on a sweep's axis: its lowest critical speed, or the
+    stiffest of the bounded actuators."""
+    if not outputs:
+        return np.nan
+    if sweep == "required_speed":
+        return outputs["baseline_min_speed_mps"]
+    bounded = set(spec["actuator_sweep"]["variables"])
+    return max(v["baseline"] for v in outputs["variables"] if v["name"] in bounded)
+
+
+def front_records(study: LoadedStudy, records: list[dict]) -> dict[tuple[str, int], dict]:
+    """{(sweep, point): the run that stands for it}, over the chains and repair rounds."""
+    groups: dict = {}
+    for record in records:
+        parameters = record.get("inputs", {}).get("parameters", {})
+        groups.setdefault((parameters.get("sweep"), parameters.get("point")), []).append(record)
+    return {point: best_run(group) for point, group in groups.items()}
+
+
+def pareto_tables(study: LoadedStudy, records: list[dict]) -> dict[str, pd.DataFrame]:
+    spec = study.spec.analysis.model_dump(mode="json")
+    chosen = front_records(study, records)
+    runs: dict = {}
+    for record in records:
+        parameters = record.get("inputs", {}).get("parameters", {})
+        runs.setdefault((parameters.get("sweep"), parameters.get("point")), []).append(record)
+    front, designs, constraints = [], [], []
+    for sweep, values in epsilons(spec).items():
+        rows = []
+        for index, epsilon in enumerate(values):
+            record = chosen.get((sweep, index))
+            if record is None:
+                continue
+            outputs = record.get("outputs") or {}
+            parameters = record["inputs"]["parameters"]
+            required = outputs.get("required_speed_mps",
+                                   epsilon if sweep == "required_speed" else None)
+            points = outputs.get("points", [])
+            rows.append({
+                "sweep": sweep, "point": index, "epsilon": epsilon,
+                "required_flutter_speed_mps": required,
+                "actuator_bound_nmprad": epsilon if sweep == "actuator_bound" else np.nan,
+                "mass_kg": outputs.get("mass_kg", np.nan),
+                "mass_change_pct": outputs.get("mass_change_pct", np.nan),
+                "min_speed_mps": outputs.get("min_speed_mps", np.nan),
+                "feasible": bool(outputs.get("feasible", False)), "status": record["status"],
+                "binding_points": _where(points, outputs.get("binding_points", [])),
+                "round": parameters.get("round"), "runs": len(runs[(sweep, index)]),
+                "evaluations": sum((r.get("outputs") or {}).get("evaluations", 0)
+                                   for r in runs[(sweep, index)]),
+                "model_yaml": f"pareto_models/{sweep}_{index:02d}.yaml" if outputs else "",
+                "baseline_mass_kg": outputs.get("baseline_mass_kg", np.nan),
+                "baseline_epsilon": _baseline_epsilon(spec, sweep, outputs),
+                "message": record["message"]})
+            if outputs:
+                designs.append({"sweep": sweep, "point": index, "epsilon": epsilon,
+                                **{v["name"]: v["optimum"] for v in outputs["variables"]}})
+                constraints.extend({"sweep": sweep, "point": index, "epsilon": epsilon,
+                                    **row} for row in points)
+        frame = pd.DataFrame(rows)
+        if len(frame):
+            # larger cost = harder requirement: a higher speed, a lower actuator bound
+            costs = frame.epsilon.to_numpy() * (1.0 if sweep == "required_speed" else -1.0)
+            beaten = dominated(frame.mass_kg.to_numpy(), costs, frame.feasible.to_numpy())
+            frame["dominated"] = beaten
+            frame["on_front"] = frame.feasible & ~beaten
+            frame["knee"] = False
+            on = np.flatnonzero(frame.on_front.to_numpy())
+            chosen_knee = knee(frame.mass_kg.to_numpy()[on], costs[on]) if len(on) else None
+            if chosen_knee is not None:
+                frame.loc[frame.index[on[chosen_knee]], "knee"] = True
+        front.append(frame)
+    table = pd.concat(front, ignore_index=True) if front else pd.DataFrame()
+    return {"pareto": table, "pareto_designs": pd.DataFrame(designs),
+            "pareto_constraints": pd.DataFrame(constraints)}
+
+
+def write_pareto_outputs(study: LoadedStudy, out: Path, records: list[dict]) -> list[Path]:
+    tables = pareto_tables(study, records)
+    paths = []
+    for name, frame in tables.items():
+        path = out / f"{name}.csv"
+        frame.to_csv(path, index=False)
+        paths.append(path)
+    for (sweep, index), record in front_records(study, records).items():
+        if record.get("outputs"):
+            paths.append(write_optimum_model(study, record, out / "pareto_models" /
+                                             f"{sweep}_{index:02d}.yaml"))
+    return paths

@@ -1,0 +1,226 @@
+"""Pareto fronts by epsilon constraints (issue 9): the front's logic, a study end to end on
+the reference T-tail, independent re-evaluation, Dask, interruption and bad input."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from tdesign.aero.flight import FlightCondition
+from tdesign.aeroelastic.analysis import FlutterSettings, flutter_analysis
+from tdesign.cli import main
+from tdesign.study.model_file import load_model
+from tdesign.study.pareto import (FrontPoint, chain_points, dominated, knee, point_spec,
+                                  repair_points)
+
+ROOT = Path(__file__).parents[1]
+MODEL = ROOT / "studies" / "models" / "dsm_ttail.yaml"
+RUDDER = "structure.hinges.rudder.attachments[1].actuator_stiffness_nmprad"
+VARIABLES = [
+    {"name": "fin_height", "path": "structure.units.fin.spar.height_m", "min": 0.004,
+     "max": 0.015},
+    {"name": "stab_height", "path": "structure.units.stabilizer.spar.height_m", "min": 0.005,
+     "max": 0.02},
+    {"name": "rudder_actuator", "path": RUDDER, "min": 5.0, "max": 500.0},
+]
+SPEEDS = [19.0, 21.0, 23.0, 25.0]
+BOUNDS = [8.0, 100.0]
+
+
+def pareto_study(directory: Path, name="pareto_test", **changes) -> Path:
+    spec = {"kind": "pareto", "variables": VARIABLES, "alpha_deg": [0.0, 4.0],
+            "phi_st_deg": [6.0], "n_speeds": 30, "required_speeds_mps": SPEEDS,
+            "actuator_sweep": {"variables": ["rudder_actuator"], "max_nmprad": BOUNDS},
+            "target_speed_mps": 22.0, "margin": 0.05, **changes}
+    study = {"name": name, "model": str(MODEL), "analysis": spec, "settings": {"n_modes": 8},
+             "executor": {"workers": 2}}
+    path = directory / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(study, sort_keys=False))
+    return path
+
+
+# ------------------------------------------------------------------ the front's logic
+
+def test_dominated_points_and_the_knee_of_a_known_front():
+    # mass = 1 / (2 - cost) on a grid: convex, increasing; a copy of point 1 made heavier is
+    # dominated by point 1, a point with point 2's mass at a lower cost is dominated by it
+    costs = np.array([0.0, 0.5, 1.0, 1.5, 0.5, 0.9])
+    masses = 1.0 / (2.0 - costs)
+    masses[4] *= 1.01
+    masses[5] = masses[2]
+    feasible = np.array([True, True, True, True, True, True])
+    assert dominated(masses, costs, feasible).tolist() == [False, False, False, False, True,
+                                                           True]
+    feasible[1] = False          # an infeasible point neither dominates nor is dominated
+    assert dominated(masses, costs, feasible).tolist() == [False, False, False, False, False,
+                                                           True]
+    # the knee of a quarter circle traced corner-first is its 45-degree point
+    angles = np.linspace(0.0, np.pi / 2, 9)
+    assert knee(1.0 - np.cos(angles), np.sin(angles)) == 4
+    assert knee(np.array([1.0, 2.0]), np.array([0.0, 1.0])) is None
+    assert knee(np.array([0.0, 1.0, 2.0]), np.array([0.0, 1.0, 2.0])) is None   # a line
+
+
+def test_chains_go_from_the_hardest_point_and_repairs_take_the_lightest_feasible_design():
+    spec = {"required_speeds_mps": [20.0, 26.0, 22.0, 24.0, 21.0], "chains": 2,
+            "actuator_sweep": {"variables": ["k"], "max_nmprad": [50.0, 10.0, 20.0]},
+            "variables": [{"name": "k", "max": 500.0, "min": 1.0, "initial": 300.0}],
+            "margin": 0.0, "target_speed_mps": 20.0}
+    points = chain_points(spec)
+    speeds = [p for p in points if p.sweep == "required_speed"]
+    # hardest first: 26, 24, 22 | 21, 20; each chain led by a run from the baseline
+    assert [p.epsilon for p in speeds] == [26.0, 24.0, 22.0, 21.0, 20.0]
+    assert [p.warm_start for p in speeds] == [None, (1, 0), (3, 0), None, (4, 0)]
+    bounds = [p for p in points if p.sweep == "actuator_bound"]
+    assert [p.epsilon for p in bounds] == [10.0, 20.0, 50.0]
+    assert point_spec(spec, bounds[0])["variables"][0] == {"name": "k", "max": 10.0,
+                                                           "min": 1.0, "initial": 10.0}
+    assert point_spec(spec, speeds[0])["target_speed_mps"] == 26.0
+
+    def record(mass, speed, feasible=True, k=5.0, round_=0):
+        return {"outputs": {"mass_kg": mass, "min_speed_mps": speed, "feasible": feasible,
+                            "variables": [{"name": "k", "optimum": k}]},
+                "inputs": {"parameters": {"round": round_}}}
+
+    results = {("required_speed", 1): record(10.0, 26.1), ("required_speed", 3): record(
+        10.5, 24.0), ("required_speed", 2): record(9.0, 22.0), ("required_speed", 4): record(
+        9.5, 21.0), ("required_speed", 0): record(8.0, 20.5, feasible=False)}
+    repairs = repair_points(spec, results, 1)
+    # 24 m/s is beaten by the 26 m/s design; 21 m/s by the 22 m/s one; the infeasible
+    # 20 m/s point restarts from the lightest design that meets 20 m/s (22's)
+    assert sorted((p.point, p.warm_start) for p in repairs if p.sweep ==
+                  "required_speed") == [(0, (2, 0)), (3, (1, 0)), (4, (2, 0))]
+    bound_results = {("actuator_bound", 0): record(9.0, 20.0, k=30.0),
+                     ("actuator_bound", 1): record(9.5, 20.0, k=10.0),
+                     ("actuator_bound", 2): record(8.0, 20.0, k=18.0, round_=1)}
+    repairs = repair_points(spec, bound_results, 2)
+    # the 20 N m/rad design (k = 18) also fits under 50: it repairs that point, not 10's
+    assert [(p.sweep, p.point, p.warm_start) for p in repairs] == [
+        ("actuator_bound", 0, (2, 1))]
+    assert all(isinstance(p, FrontPoint) and p.round == 2 for p in repairs)
+
+
+# ------------------------------------------------------------------ a study end to end
+
+@pytest.fixture(scope="module")
+def front_run(tmp_path_factory):
+    directory = tmp_path_factory.mktemp("pareto")
+    path = pareto_study(directory)
+    out = directory / "out"
+    assert main(["run", str(path), "--out", str(out)]) == 0
+    return path, out
+
+
+def test_the_front_is_feasible_non_dominated_and_monotone(front_run):
+    path, out = front_run
+    front = pd.read_csv(out / "pareto.csv")
+    for column in ("required_flutter_speed_mps", "mass_kg", "feasible", "status",
+                   "model_yaml", "on_front", "dominated", "knee", "binding_points"):
+        assert column in front
+    speeds = front[front.sweep == "required_speed"].sort_values("epsilon")
+    bounds = front[front.sweep == "actuator_bound"].sort_values("epsilon")
+    assert len(speeds) == len(SPEEDS) and len(bounds) == len(BOUNDS)
+    assert speeds.feasible.all() and bounds.feasible.all()
+    baseline = speeds.baseline_mass_kg.iloc[0]
+    # more required flutter speed never costs less mass; a looser actuator bound never more
+    assert (np.diff(speeds.mass_kg) >= -1e-4 * baseline).all(), speeds.mass_kg.tolist()
+    assert (np.diff(bounds.mass_kg) <= 1e-4 * baseline).all(), bounds.mass_kg.tolist()
+    assert speeds.mass_kg.iloc[-1] > speeds.mass_kg.iloc[0] * 1.01     # the trade is real
+    # no reported front point is dominated by another point of its sweep
+    on = speeds[speeds.on_front]
+    for row in on.itertuples():
+        assert not ((on.mass_kg < row.mass_kg * (1 - 1e-4)) & (on.epsilon >= row.epsilon)
+                    ).any()
+    assert speeds.knee.sum() == 1
+    # every front point, re-evaluated independently from its model file (own modes, the
+    # full-order flutter solver), meets its requirement at every envelope point
+    for row in front[front.on_front].itertuples():
+        model = load_model(out / row.model_yaml).aeroelastic()
+        for alpha, phi in ((0.0, 6.0), (4.0, 6.0)):
+            check = flutter_analysis(model.with_setting(np.radians(phi)), FlightCondition(
+                1.0, 1.225, np.radians(alpha), 0.0, {}), FlutterSettings(
+                n_modes=8, speed_max=60.0, n_speeds=60, tolerance=1e-6))
+            assert check.flutter_speed >= row.required_flutter_speed_mps * (1 - 1e-3), (
+                row.sweep, row.epsilon, alpha, check.flutter_speed)
+        assert row.mass_kg < row.baseline_mass_kg
+
+
+def test_the_report_shows_the_front_boundaries_trends_and_a_design_note_table(front_run):
+    _, out = front_run
+    report = (out / "report.md").read_text()
+    for figure in ("pareto_front", "pareto_boundary_required_speed",
+                   "pareto_boundary_actuator_bound", "pareto_trends"):
+        assert (out / "figures" / f"{figure}.png").stat().st_size > 10_000
+        assert f"figures/{figure}.png" in report
+    assert "## Front points (for the design note)" in report
+    assert "required speed front: " in report and "knee at" in report
+    assert "<h2>Front designs</h2>" in (out / "report.html").read_text()
+
+
+def test_a_dask_cluster_computes_the_same_front(front_run, tmp_path):
+    from distributed import LocalCluster
+
+    path, out = front_run
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster:
+        remote = tmp_path / "dask"
+        assert main(["run", str(path), "--out", str(remote), "--scheduler",
+                     cluster.scheduler_address]) == 0
+    local, dask = pd.read_csv(out / "pareto.csv"), pd.read_csv(remote / "pareto.csv")
+    np.testing.assert_allclose(dask.mass_kg, local.mass_kg, rtol=1e-9)
+    assert dask.on_front.tolist() == local.on_front.tolist()
+
+
+def test_an_interrupted_pareto_run_completes_without_recomputing_finished_points(tmp_path):
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    path = pareto_study(tmp_path, required_speeds_mps=[20.0, 23.0, 26.0], actuator_sweep=None,
+                        chains=1)
+    out = tmp_path / "killed"
+    process = subprocess.Popen([sys.executable, "-m", "tdesign.cli", "run", str(path), "--out",
+                                str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 300
+    finished = []
+    while time.time() < deadline and not finished:
+        if (out / "cases").exists():
+            finished = list((out / "cases").glob("*[0-9a-f].json"))
+        time.sleep(0.05)
+    os.kill(process.pid, signal.SIGKILL)
+    process.wait()
+    assert finished, "no front point finished before the deadline"
+    kept = {p: p.stat().st_mtime_ns for p in (out / "cases").glob("*[0-9a-f].json")}
+    assert main(["run", str(path), "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["reused"] == len(kept) and summary["computed"] >= 1
+    assert all(p.stat().st_mtime_ns == mtime for p, mtime in kept.items())
+    front = pd.read_csv(out / "pareto.csv")
+    assert len(front) == 3 and front.feasible.all()
+
+
+@pytest.mark.parametrize("change, field", [
+    ({"actuator_sweep": {"variables": ["nothing"], "max_nmprad": [10.0, 20.0]}},
+     "analysis"),
+    ({"actuator_sweep": {"variables": ["fin_height"], "max_nmprad": [10.0, 20.0]}},
+     "analysis.actuator_sweep.variables[0]"),
+    ({"actuator_sweep": {"variables": ["rudder_actuator"], "max_nmprad": [4.0, 20.0]}},
+     "analysis.actuator_sweep.max_nmprad[0]"),
+    ({"required_speeds_mps": None, "actuator_sweep": None}, "analysis"),
+    ({"required_speeds_mps": [20.0, 40.0], "speed_max_mps": 30.0}, "analysis"),
+    ({"required_speeds_mps": [20.0, -1.0]}, "analysis.required_speeds_mps[1]"),
+    ({"chains": 0}, "analysis.chains"),
+])
+def test_bad_pareto_input_is_one_line_naming_the_field(change, field, tmp_path, capsys):
+    path = pareto_study(tmp_path, **change)
+    assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 2
+    error = capsys.readouterr().err.strip()
+    assert "\n" not in error and "Traceback" not in error
+    assert str(path) in error and f": {field}: " in error, error
