@@ -73,11 +73,13 @@ def test_chains_go_from_the_hardest_point_and_repairs_take_the_lightest_feasible
             "margin": 0.0, "target_speed_mps": 20.0}
     points = chain_points(spec)
     speeds = [p for p in points if p.sweep == "required_speed"]
-    # hardest first: 26, 24, 22 | 21, 20; each chain led by a run from the baseline
-    assert [p.epsilon for p in speeds] == [26.0, 24.0, 22.0, 21.0, 20.0]
-    assert [p.warm_start for p in speeds] == [None, (1, 0), (3, 0), None, (4, 0)]
+    # hardest first, 26, 24, 22 | and from the easy end up, 20, 21; each chain led by a run
+    # from the baseline
+    assert [p.epsilon for p in speeds] == [26.0, 24.0, 22.0, 20.0, 21.0]
+    assert [p.warm_start for p in speeds] == [None, (1, 0), (3, 0), None, (0, 0)]
     bounds = [p for p in points if p.sweep == "actuator_bound"]
     assert [p.epsilon for p in bounds] == [10.0, 20.0, 50.0]
+    assert [p.warm_start for p in bounds] == [None, (1, 0), None]
     assert point_spec(spec, bounds[0])["variables"][0] == {"name": "k", "max": 10.0,
                                                            "min": 1.0, "initial": 10.0}
     assert point_spec(spec, speeds[0])["target_speed_mps"] == 26.0

@@ -10,7 +10,9 @@ Two sweeps, each a list of sizing runs that differ in one bound (epsilon):
 A harder point's optimum is a feasible design for every easier point, so the runs go in
 chains from the hardest point down, each warm-started from the optimum of the harder
 neighbour before it; ``chains`` such chains (contiguous slices of the sweep, each led by a run
-from the baseline) run in parallel.  Afterwards a point for which another point's design is
+from the baseline; the last one starts at the easiest point and goes up, so that both ends of
+the front are searched from the baseline, which finds the basins a single direction misses)
+run in parallel.  Afterwards a point for which another point's design is
 feasible and lighter (a local optimum: always so when a harder point needs less mass) is
 re-run from that design, up to ``repair_rounds`` times; the lightest feasible run of each
 point is its result.
@@ -63,11 +65,16 @@ def hardest_first(sweep: str, values: list[float]) -> list[int]:
 
 def chain_points(spec: dict) -> list[FrontPoint]:
     """The round-0 runs: per sweep, ``chains`` contiguous slices of the hardest-first order,
-    each led by a run from the baseline and continued from the harder neighbour."""
+    each led by a run from the baseline and continued from its neighbour: the harder one,
+    except in the last slice, which starts at the easiest point and goes up, so that the
+    front's two ends are both searched from the baseline."""
     points = []
     for sweep, values in epsilons(spec).items():
         order = hardest_first(sweep, values)
-        for chain in np.array_split(order, min(spec.get("chains", 2), len(order))):
+        slices = np.array_split(order, min(spec.get("chains", 2), len(order)))
+        if len(slices) > 1:
+            slices[-1] = slices[-1][::-1]
+        for chain in slices:
             previous = None
             for index in chain:
                 points.append(FrontPoint(sweep, int(index), values[index], 0,
