@@ -66,7 +66,7 @@ def test_dominated_points_and_the_knee_of_a_known_front():
     assert knee(np.array([0.0, 1.0, 2.0]), np.array([0.0, 1.0, 2.0])) is None   # a line
 
 
-def test_chains_go_from_the_hardest_point_and_repairs_take_the_lightest_feasible_design():
+def test_chains_start_at_both_ends_and_repairs_take_lighter_or_untried_designs():
     spec = {"required_speeds_mps": [20.0, 26.0, 22.0, 24.0, 21.0], "chains": 2,
             "actuator_sweep": {"variables": ["k"], "max_nmprad": [50.0, 10.0, 20.0]},
             "variables": [{"name": "k", "max": 500.0, "min": 1.0, "initial": 300.0}],
@@ -84,26 +84,33 @@ def test_chains_go_from_the_hardest_point_and_repairs_take_the_lightest_feasible
                                                            "min": 1.0, "initial": 10.0}
     assert point_spec(spec, speeds[0])["target_speed_mps"] == 26.0
 
-    def record(mass, speed, feasible=True, k=5.0, round_=0):
+    def run(mass, speed, feasible=True, k=5.0, round_=0, warm_start=None):
         return {"outputs": {"mass_kg": mass, "min_speed_mps": speed, "feasible": feasible,
                             "variables": [{"name": "k", "optimum": k}]},
-                "inputs": {"parameters": {"round": round_}}}
+                "inputs": {"parameters": {"round": round_, "warm_start": warm_start}}}
 
-    results = {("required_speed", 1): record(10.0, 26.1), ("required_speed", 3): record(
-        10.5, 24.0), ("required_speed", 2): record(9.0, 22.0), ("required_speed", 4): record(
-        9.5, 21.0), ("required_speed", 0): record(8.0, 20.5, feasible=False)}
-    repairs = repair_points(spec, results, 1)
-    # 24 m/s is beaten by the 26 m/s design; 21 m/s by the 22 m/s one; the infeasible
-    # 20 m/s point restarts from the lightest design that meets 20 m/s (22's)
-    assert sorted((p.point, p.warm_start) for p in repairs if p.sweep ==
-                  "required_speed") == [(0, (2, 0)), (3, (1, 0)), (4, (2, 0))]
-    bound_results = {("actuator_bound", 0): record(9.0, 20.0, k=30.0),
-                     ("actuator_bound", 1): record(9.5, 20.0, k=10.0),
-                     ("actuator_bound", 2): record(8.0, 20.0, k=18.0, round_=1)}
-    repairs = repair_points(spec, bound_results, 2)
-    # the 20 N m/rad design (k = 18) also fits under 50: it repairs that point, not 10's
+    # round 0 as planned above: 26 -> 24 -> 22 from the baseline down, 20 -> 21 up
+    runs = {("required_speed", 1): [run(10.0, 26.1)],
+            ("required_speed", 3): [run(10.5, 24.0, warm_start=[1, 0])],
+            ("required_speed", 2): [run(9.0, 22.0, warm_start=[3, 0])],
+            ("required_speed", 0): [run(8.0, 20.5, feasible=False)],
+            ("required_speed", 4): [run(9.5, 21.0, warm_start=[0, 0])]}
+    repairs = {p.point: p.warm_start for p in repair_points(spec, runs, 1)}
+    assert repairs == {
+        0: (2, 0),   # infeasible: the lightest design that meets 20 m/s (22's)
+        4: (2, 0),   # 22's design meets 21 m/s and is lighter
+        3: (2, 0),   # 26's lighter design was its start already: a neighbour's instead
+        2: (4, 0),   # nothing lighter meets 22 m/s; the neighbour not tried yet (21's)
+        1: (3, 0)}   # the hardest point: its only neighbour
+    runs = {("actuator_bound", 0): [run(9.0, 20.0, k=30.0)],
+            ("actuator_bound", 1): [run(9.5, 20.0, k=10.0)],
+            ("actuator_bound", 2): [run(8.5, 20.0, k=19.0, warm_start=[1, 0]),
+                                    run(8.0, 20.0, k=18.0, round_=1, warm_start=[0, 0])]}
+    repairs = repair_points(spec, runs, 2)
+    # the 20 N m/rad design (k = 18) also fits under 50 and is lighter: it repairs that
+    # point; 10's only neighbour is 20's best (round 1), not tried yet; 20 has tried both
     assert [(p.sweep, p.point, p.warm_start) for p in repairs] == [
-        ("actuator_bound", 0, (2, 1))]
+        ("actuator_bound", 0, (2, 1)), ("actuator_bound", 1, (2, 1))]
     assert all(isinstance(p, FrontPoint) and p.round == 2 for p in repairs)
 
 

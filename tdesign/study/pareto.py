@@ -11,10 +11,10 @@ A harder point's optimum is a feasible design for every easier point, so the run
 chains from the hardest point down, each warm-started from the optimum of the harder
 neighbour before it; ``chains`` such chains (contiguous slices of the sweep, each led by a run
 from the baseline; the last one starts at the easiest point and goes up, so that both ends of
-the front are searched from the baseline, which finds the basins a single direction misses)
-run in parallel.  Afterwards a point for which another point's design is
-feasible and lighter (a local optimum: always so when a harder point needs less mass) is
-re-run from that design, up to ``repair_rounds`` times; the lightest feasible run of each
+the front are searched from the baseline) run in parallel.  Then up to ``repair_rounds``
+rounds re-run points (see :func:`repair_points`): from another point's design that is
+feasible there and lighter (a local optimum: always so when a harder point needs less
+mass), else from a neighbour's design not tried yet.  The lightest feasible run of each
 point is its result.
 """
 
@@ -132,29 +132,54 @@ def meets(spec: dict, sweep: str, epsilon: float, outputs: dict) -> bool:
                if v["name"] in bounded)
 
 
-def repair_points(spec: dict, results: dict[tuple[str, int], dict], round_: int
+def repair_points(spec: dict, runs: dict[tuple[str, int], list[dict]], round_: int
                   ) -> list[FrontPoint]:
-    """Points to re-run in repair round ``round_``: each point for which another point's
-    design is feasible and lighter (or which found nothing feasible), warm-started from the
-    lightest such design.  A harder point's optimum always qualifies; an easier point's does
-    when it happens to meet the harder requirement too."""
+    """Points to re-run in repair round ``round_`` (at most one run each), from
+
+    1. the lightest other point's design that is feasible here and lighter than this point's
+       best (or this point found nothing feasible): a harder point's optimum always meets an
+       easier requirement, an easier point's does when it happens to meet this one too;
+    2. else a neighbour's best design (the harder neighbour first) that no run of this point
+       has started from yet: the front's basins differ along it, and a design one step away
+       is a cheap start that a single chain direction never tries.
+
+    ``runs``: {(sweep, point): the records of every finished run of that point}.
+    """
+    results = {key: best_run(records) for key, records in runs.items()}
+
+    def source(key) -> tuple[int, int]:
+        return key[1], results[key]["inputs"]["parameters"]["round"]
+
     repairs = []
     for sweep, values in epsilons(spec).items():
+        harder_order = hardest_first(sweep, values)
         for index, epsilon in enumerate(values):
             record = results.get((sweep, index))
             if record is None:
                 continue
             here = record.get("outputs") or {}
+            tried = {tuple(r["inputs"]["parameters"]["warm_start"]) for r in runs[(sweep, index)]
+                     if r["inputs"]["parameters"].get("warm_start") is not None}
             candidates = [(results[(sweep, j)]["outputs"]["mass_kg"], j)
                           for j in range(len(values)) if j != index and (sweep, j) in results
                           and meets(spec, sweep, epsilon, results[(sweep, j)].get("outputs"))]
-            if not candidates:
-                continue
-            mass, source = min(candidates)
-            if here.get("feasible") and mass >= here["mass_kg"] * (1 - EQUAL_MASS):
-                continue
-            source_round = results[(sweep, source)]["inputs"]["parameters"]["round"]
-            repairs.append(FrontPoint(sweep, index, epsilon, round_, (source, source_round)))
+            chosen = None
+            if candidates:
+                mass, lightest = min(candidates)
+                if not here.get("feasible") or mass < here["mass_kg"] * (1 - EQUAL_MASS):
+                    chosen = (sweep, lightest)
+            if chosen is None or source(chosen) in tried:
+                chosen = None
+                position = harder_order.index(index)
+                for neighbour in (position - 1, position + 1):
+                    if 0 <= neighbour < len(values):
+                        key = (sweep, harder_order[neighbour])
+                        if key in results and (results[key].get("outputs") or {}).get(
+                                "variables") and source(key) not in tried:
+                            chosen = key
+                            break
+            if chosen is not None:
+                repairs.append(FrontPoint(sweep, index, epsilon, round_, source(chosen)))
     return repairs
 
 

@@ -157,7 +157,7 @@ def _run_pareto(study: LoadedStudy, cases: list[Case], store: ResultsStore,
                 progress) -> list[Case]:
     """The chains of a Pareto study, then its repair rounds; returns every case run."""
     from .cases import pareto_case
-    from .pareto import repair_points, best_run
+    from .pareto import repair_points
 
     spec = study.spec.analysis.model_dump(mode="json")
     by_point = {(c.parameters["sweep"], c.parameters["point"], c.parameters["round"]): c
@@ -185,9 +185,8 @@ def _run_pareto(study: LoadedStudy, cases: list[Case], store: ResultsStore,
         for case in cases:
             groups.setdefault((case.parameters["sweep"], case.parameters["point"]),
                               []).append(finished[case.key])
-        results = {point: best_run(records) for point, records in groups.items()}
         repairs = [pareto_case(study, point, len(cases) + i)
-                   for i, point in enumerate(repair_points(spec, results, round_))]
+                   for i, point in enumerate(repair_points(spec, groups, round_))]
         if not repairs:
             break
         by_point.update({(c.parameters["sweep"], c.parameters["point"], round_): c
