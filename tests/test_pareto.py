@@ -148,14 +148,21 @@ def test_the_front_is_feasible_non_dominated_and_monotone(front_run):
     assert speeds.knee.sum() == 1
     # every front point, re-evaluated independently from its model file (own modes, the
     # full-order flutter solver), meets its requirement at every envelope point
+    constraints = pd.read_csv(out / "pareto_constraints.csv")
     for row in front[front.on_front].itertuples():
         model = load_model(out / row.model_yaml).aeroelastic()
-        for alpha, phi in ((0.0, 6.0), (4.0, 6.0)):
-            check = flutter_analysis(model.with_setting(np.radians(phi)), FlightCondition(
-                1.0, 1.225, np.radians(alpha), 0.0, {}), FlutterSettings(
-                n_modes=8, speed_max=60.0, n_speeds=60, tolerance=1e-6))
+        points = constraints[(constraints.sweep == row.sweep) & (constraints.point == row.point)]
+        assert sorted(points.envelope_point) == [0, 1]
+        for point in points.itertuples():
+            check = flutter_analysis(model.with_setting(np.radians(point.phi_st_deg)),
+                                     FlightCondition(1.0, 1.225, np.radians(point.alpha_deg),
+                                                     0.0, {}),
+                                     FlutterSettings(n_modes=8, speed_max=60.0, n_speeds=60,
+                                                     tolerance=1e-6))
             assert check.flutter_speed >= row.required_flutter_speed_mps * (1 - 1e-3), (
-                row.sweep, row.epsilon, alpha, check.flutter_speed)
+                row.sweep, row.epsilon, point.alpha_deg, check.flutter_speed)
+            # and the table reports what the independent analysis finds
+            assert check.flutter_speed == pytest.approx(point.optimum_speed_mps, rel=1e-3)
         assert row.mass_kg < row.baseline_mass_kg
 
 

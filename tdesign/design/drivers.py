@@ -33,6 +33,7 @@ from .problem import DesignEvaluation, SizingProblem, mass_hessian
 DRIVERS = ("slsqp", "trust-constr", "ipopt", "scp")
 FEASIBILITY = 1e-4      # a constraint counts as met at V >= (1 - 1e-4) V_req
 BUFFER = 1e-3           # drivers aim at V >= (1 + 1e-3) V_req: a basis refresh moves V by ~5e-4
+ACTIVE = 2 * BUFFER     # a constraint within this of V_req at the optimum counts as active
 
 
 @dataclass(frozen=True)
@@ -66,8 +67,9 @@ class DriverResult:
 
     @property
     def binding_points(self) -> list[int]:
-        """Envelope points whose constraint is active or violated at the end (c <= 1e-3)."""
-        return [int(i) for i in np.flatnonzero(self.evaluation.constraints <= 1e-3)]
+        """Envelope points whose constraint is active or violated at the end
+        (``c <= ACTIVE``: the drivers aim at ``BUFFER`` above the requirement)."""
+        return [int(i) for i in np.flatnonzero(self.evaluation.constraints <= ACTIVE)]
 
 
 class _Scaled:

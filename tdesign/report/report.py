@@ -112,7 +112,7 @@ def _sizing_section(out: Path, save) -> tuple[list[str], list[tuple[str, pd.Data
              "Critical speed over the envelope: baseline and optima")
         lines += _deformed_comparison(runs, constraints)
         active = constraints[constraints["active"].astype(str) == "True"]
-        tables.append(("Active envelope points (margin <= 0.1 %)",
+        tables.append(("Active envelope points (margin <= 0.2 %)",
                        active[["run", "alpha_deg", "phi_st_deg", "optimum_speed_mps",
                                "optimum_kind", "optimum_frequency_hz", "optimum_mode"]]))
         tables.append(("Constraint activity per envelope point", constraints))
@@ -150,11 +150,11 @@ def _pareto_section(out: Path, save) -> tuple[list[str], list[tuple[str, pd.Data
             first, last = on.iloc[0], on.iloc[-1]
             slope = (last.mass_kg - first.mass_kg) / (last.epsilon - first.epsilon)
             unit = "m/s" if sweep == "required_speed" else "N m/rad"
-            text += (f"; mass {first.mass_kg:.4g} -> {last.mass_kg:.4g} kg over "
+            text += (f"; mass {first.mass_kg:.3f} -> {last.mass_kg:.3f} kg over "
                      f"{first.epsilon:g} -> {last.epsilon:g} {unit} ({slope:+.4g} kg per {unit}"
                      " on average)")
         if len(knee):
-            text += f"; knee at {knee.epsilon.iloc[0]:g} ({knee.mass_kg.iloc[0]:.4g} kg)"
+            text += f"; knee at {knee.epsilon.iloc[0]:g} ({knee.mass_kg.iloc[0]:.3f} kg)"
         lines.append(text)
     save(pareto_front_figure(front, baselines), "pareto_front",
          "Pareto fronts: minimum mass against each requirement (baseline marked)")

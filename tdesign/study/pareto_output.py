@@ -81,8 +81,12 @@ def pareto_tables(study: LoadedStudy, records: list[dict]) -> dict[str, pd.DataF
             if outputs:
                 designs.append({"sweep": sweep, "point": index, "epsilon": epsilon,
                                 **{v["name"]: v["optimum"] for v in outputs["variables"]}})
+                # the envelope point's own index is `envelope_point` here: `point` is the
+                # front point's
                 constraints.extend({"sweep": sweep, "point": index, "epsilon": epsilon,
-                                    **row} for row in points)
+                                    "envelope_point": row["point"],
+                                    **{k: v for k, v in row.items() if k != "point"}}
+                                   for row in points)
         frame = pd.DataFrame(rows)
         if len(frame):
             # larger cost = harder requirement: a higher speed, a lower actuator bound

@@ -204,7 +204,7 @@ def run_sizing(data: dict, source: str, spec: dict, run: dict, settings: dict,
     ``run``: ``driver``, ``geometry`` and optionally ``start``, the design (n,) the driver
     starts from (a warm start; clipped to the bounds) instead of the baseline.
     """
-    from ..design.drivers import DriverSettings, run_driver
+    from ..design.drivers import ACTIVE, DriverSettings, run_driver
     from ..structure.assembly import assemble
     from ..structure.modes import mass_breakdown
 
@@ -233,7 +233,7 @@ def run_sizing(data: dict, source: str, spec: dict, run: dict, settings: dict,
             "optimum_frequency_hz": float(optimum.frequencies_hz[index]),
             "optimum_mode": optimum.modes[index], "required_speed_mps": required,
             "margin_pct": float(100 * optimum.constraints[index]),
-            "active": bool(optimum.constraints[index] <= 1e-3)})
+            "active": bool(optimum.constraints[index] <= ACTIVE)})
     binding = [table[i] for i in result.binding_points]
     where = ", ".join(f"alpha {r['alpha_deg']:+g} / phi_st {r['phi_st_deg']:+g} deg "
                       f"({r['optimum_speed_mps']:.2f} m/s)" for r in binding)
