@@ -293,6 +293,9 @@ def _scp(scaled: _Scaled, start: np.ndarray, low: np.ndarray, high: np.ndarray,
         # the model's decrease from d = 0, where it counts the cuts' violations too
         predicted = penalty * float(np.clip(-levels, 0.0, None).sum()) - value
         if predicted <= settings.tolerance * max(1.0, abs(f)) or np.abs(step).max() < 1e-7:
+            if cuts:
+                cuts = []          # the cuts may hold the model where the constraints do not
+                continue
             message = "converged: the convex model predicts no further decrease"
             break
         trial = np.clip(u + step, low, high)
@@ -319,6 +322,7 @@ def _scp(scaled: _Scaled, start: np.ndarray, low: np.ndarray, high: np.ndarray,
             curvature = _damped_bfgs(curvature, trial - u, lagrangian_gradient(
                 trial, multipliers) - lagrangian_gradient(u, multipliers))
             u = trial
+            cuts = []              # a cut serves the step it was taken for
             if ratio > 0.75 and np.abs(step).max() > 0.9 * radius:
                 radius = min(2.0 * radius, 1.0)
             elif ratio < 0.25:
@@ -341,9 +345,9 @@ def run_driver(problem: SizingProblem, driver: str,
     The reduced model is accurate near the design whose modes span its basis, so each pass
     runs the driver within move limits (``settings.move_limit`` of each variable's range
     around the basis design), then refreshes the basis at the pass's optimum.  The passes end
-    when the optimum, evaluated on its own modes, is feasible, inside the move limits and its
-    mass has settled; a pass whose optimum turns out violated on its own modes halves the
-    move limit.
+    when the optimum, evaluated on its own modes, is feasible and either inside the move
+    limits (after one refresh at least) or unchanged in mass for two refreshes; a pass whose
+    optimum turns out violated on its own modes halves the move limit.
     """
     if driver not in DRIVERS:
         raise ValueError(f"unknown driver {driver!r}")
@@ -355,6 +359,7 @@ def run_driver(problem: SizingProblem, driver: str,
              - problem.lower) / span
     move = settings.move_limit
     previous_mass = None
+    settled_passes = 0
     message = ""
     updates = 0
     for update in range(settings.basis_updates + 1):
@@ -376,7 +381,12 @@ def run_driver(problem: SizingProblem, driver: str,
                         or np.any((np.abs(u - high) <= 1e-6) & (high < 1.0)))
         settled = (previous_mass is not None and abs(own.mass - previous_mass)
                    <= settings.basis_tolerance * own.mass)
-        if own.violation <= FEASIBILITY and not at_limit and (settled or update > 0):
+        settled_passes = settled_passes + 1 if settled else 0
+        # done when feasible and inside the move limits, or when the mass has not moved for
+        # two refreshes: a variable the mass does not depend on (an actuator spring) may
+        # wander along a move limit pass after pass with nothing left to gain
+        if own.violation <= FEASIBILITY and (
+                (not at_limit and (settled or update > 0)) or settled_passes >= 2):
             break
         if own.violation > 0.02:
             move *= 0.5
