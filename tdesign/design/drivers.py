@@ -43,6 +43,8 @@ class DriverSettings:
     basis_updates: int = 12
     basis_tolerance: float = 2e-3     # relative mass change that ends the basis updates
     move_limit: float = 0.25          # of each variable's range, per basis
+    stall: int = 25                   # SLSQP passes end after this many designs without a
+    #                                   lighter feasible one (a driver cycling on a kink)
 
 
 @dataclass
@@ -72,14 +74,21 @@ class DriverResult:
         return [int(i) for i in np.flatnonzero(self.evaluation.constraints <= ACTIVE)]
 
 
+class _Stalled(Exception):
+    """Raised inside a SciPy driver when its designs stop improving."""
+
+
 class _Scaled:
-    """The problem on scaled variables, recording every evaluation."""
+    """The problem on scaled variables, recording every evaluation and the lightest feasible
+    design it has seen (``best``: scaled (n,)); with ``stall``, raises :class:`_Stalled` after
+    that many new designs without a lighter feasible one."""
 
     def __init__(self, problem: SizingProblem, history: list, basis: int,
-                 observer: Callable[[dict], None] | None) -> None:
+                 observer: Callable[[dict], None] | None, stall: int | None = None) -> None:
         self.problem, self.history, self.basis, self.observer = problem, history, basis, observer
         self.span = problem.upper - problem.lower
         self.mass0 = problem.mass(problem.initial)
+        self.stall, self.best, self.best_mass, self.since_best = stall, None, np.inf, 0
 
     def values(self, u) -> np.ndarray:
         return self.problem.lower + np.clip(np.asarray(u, dtype=float), 0.0, 1.0) * self.span
@@ -99,6 +108,14 @@ class _Scaled:
             self.history.append(entry)
             if self.observer:
                 self.observer(entry)
+            if result.violation <= FEASIBILITY and result.mass < self.best_mass * (1 - 1e-6):
+                self.best, self.best_mass, self.since_best = self.scaled(result.values), \
+                    result.mass, 0
+            else:
+                self.since_best += 1
+                if self.stall is not None and self.best is not None and \
+                        self.since_best >= self.stall:
+                    raise _Stalled
         return result
 
     def objective(self, u) -> float:
@@ -122,6 +139,15 @@ class _Scaled:
 
 def _scipy(scaled: _Scaled, start: np.ndarray, low: np.ndarray, high: np.ndarray,
            method: str, settings: DriverSettings):
+    try:
+        return _scipy_run(scaled, start, low, high, method, settings)
+    except _Stalled:
+        return np.clip(scaled.best, low, high), (
+            f"stopped: no lighter feasible design in {settings.stall} evaluations")
+
+
+def _scipy_run(scaled: _Scaled, start: np.ndarray, low: np.ndarray, high: np.ndarray,
+               method: str, settings: DriverSettings):
     from scipy.optimize import Bounds, NonlinearConstraint, minimize
 
     if method == "SLSQP":
@@ -363,7 +389,8 @@ def run_driver(problem: SizingProblem, driver: str,
     message = ""
     updates = 0
     for update in range(settings.basis_updates + 1):
-        scaled = _Scaled(current, history, update, observer)
+        scaled = _Scaled(current, history, update, observer,
+                         settings.stall if driver == "slsqp" else None)
         low = np.clip(start - move, 0.0, 1.0)
         high = np.clip(start + move, 0.0, 1.0)
         if driver in ("slsqp", "trust-constr"):
