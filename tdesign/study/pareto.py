@@ -42,10 +42,6 @@ class FrontPoint:
     round: int = 0
     warm_start: tuple[int, int] | None = None
 
-    @property
-    def label(self) -> str:
-        return f"{self.sweep}_{self.point:02d}"
-
 
 def epsilons(spec: dict) -> dict[str, list[float]]:
     """{sweep: its epsilon values as given} for the sweeps the study asks for."""
@@ -102,10 +98,13 @@ def point_spec(spec: dict, point: FrontPoint) -> dict:
     return sizing
 
 
-def required_speed(spec: dict, point: FrontPoint) -> float:
-    if point.sweep == "required_speed":
-        return point.epsilon
-    return (1.0 + spec["margin"]) * spec["target_speed_mps"]
+def runs_by_point(records: list[dict]) -> dict[tuple[str, int], list[dict]]:
+    """{(sweep, point): the records of every run of that point}, chains and repairs."""
+    runs: dict = {}
+    for record in records:
+        parameters = record.get("inputs", {}).get("parameters", {})
+        runs.setdefault((parameters.get("sweep"), parameters.get("point")), []).append(record)
+    return runs
 
 
 def best_run(records: list[dict]) -> dict | None:

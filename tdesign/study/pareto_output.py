@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .pareto import best_run, dominated, epsilons, knee
+from .pareto import best_run, dominated, epsilons, knee, runs_by_point
 from .sizing_output import write_optimum_model
 from .study_file import LoadedStudy
 
@@ -34,22 +34,13 @@ def _baseline_epsilon(spec: dict, sweep: str, outputs: dict) -> float:
     return max(v["baseline"] for v in outputs["variables"] if v["name"] in bounded)
 
 
-def front_records(study: LoadedStudy, records: list[dict]) -> dict[tuple[str, int], dict]:
-    """{(sweep, point): the run that stands for it}, over the chains and repair rounds."""
-    groups: dict = {}
-    for record in records:
-        parameters = record.get("inputs", {}).get("parameters", {})
-        groups.setdefault((parameters.get("sweep"), parameters.get("point")), []).append(record)
-    return {point: best_run(group) for point, group in groups.items()}
-
-
-def pareto_tables(study: LoadedStudy, records: list[dict]) -> dict[str, pd.DataFrame]:
+def pareto_tables(study: LoadedStudy, records: list[dict]
+                  ) -> tuple[dict[str, pd.DataFrame], dict[tuple[str, int], dict]]:
+    """The Pareto tables, and {(sweep, point): the run that stands for it} (its lightest
+    feasible run over the chains and repair rounds)."""
     spec = study.spec.analysis.model_dump(mode="json")
-    chosen = front_records(study, records)
-    runs: dict = {}
-    for record in records:
-        parameters = record.get("inputs", {}).get("parameters", {})
-        runs.setdefault((parameters.get("sweep"), parameters.get("point")), []).append(record)
+    runs = runs_by_point(records)
+    chosen = {point: best_run(group) for point, group in runs.items()}
     front, designs, constraints = [], [], []
     for sweep, values in epsilons(spec).items():
         rows = []
@@ -102,17 +93,17 @@ def pareto_tables(study: LoadedStudy, records: list[dict]) -> dict[str, pd.DataF
         front.append(frame)
     table = pd.concat(front, ignore_index=True) if front else pd.DataFrame()
     return {"pareto": table, "pareto_designs": pd.DataFrame(designs),
-            "pareto_constraints": pd.DataFrame(constraints)}
+            "pareto_constraints": pd.DataFrame(constraints)}, chosen
 
 
 def write_pareto_outputs(study: LoadedStudy, out: Path, records: list[dict]) -> list[Path]:
-    tables = pareto_tables(study, records)
+    tables, chosen = pareto_tables(study, records)
     paths = []
     for name, frame in tables.items():
         path = out / f"{name}.csv"
         frame.to_csv(path, index=False)
         paths.append(path)
-    for (sweep, index), record in front_records(study, records).items():
+    for (sweep, index), record in chosen.items():
         if record.get("outputs"):
             paths.append(write_optimum_model(study, record, out / "pareto_models" /
                                              f"{sweep}_{index:02d}.yaml"))

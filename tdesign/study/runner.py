@@ -157,7 +157,7 @@ def _run_pareto(study: LoadedStudy, cases: list[Case], store: ResultsStore,
                 progress) -> list[Case]:
     """The chains of a Pareto study, then its repair rounds; returns every case run."""
     from .cases import pareto_case
-    from .pareto import repair_points
+    from .pareto import repair_points, runs_by_point
 
     spec = study.spec.analysis.model_dump(mode="json")
     by_point = {(c.parameters["sweep"], c.parameters["point"], c.parameters["round"]): c
@@ -181,12 +181,9 @@ def _run_pareto(study: LoadedStudy, cases: list[Case], store: ResultsStore,
 
     run(cases)
     for round_ in range(1, spec["repair_rounds"] + 1):
-        groups: dict = {}
-        for case in cases:
-            groups.setdefault((case.parameters["sweep"], case.parameters["point"]),
-                              []).append(finished[case.key])
+        runs = runs_by_point([finished[case.key] for case in cases])
         repairs = [pareto_case(study, point, len(cases) + i)
-                   for i, point in enumerate(repair_points(spec, groups, round_))]
+                   for i, point in enumerate(repair_points(spec, runs, round_))]
         if not repairs:
             break
         by_point.update({(c.parameters["sweep"], c.parameters["point"], round_): c
