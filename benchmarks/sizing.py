@@ -6,7 +6,8 @@ after the other, without the results store; it prints per run the wall time, the
 evaluated (each one: the critical speed at every envelope point with its gradient), the
 static solves, the mass reached and the time per evaluation as a ratio to one evaluation of
 the baseline.  Goals: initial-geometry sizing under 5 minutes, deformed-geometry sizing under
-30 minutes on this 2-core machine.
+30 minutes on this 2-core machine.  A deformed-geometry run starts, as in the study, from the
+same driver's initial-geometry optimum (its time excludes that initial run's).
 """
 
 from __future__ import annotations
@@ -39,6 +40,7 @@ def main() -> None:
     geometries = [False, True] if args.deformed else [False]
     print(f"{STUDY.name}: {len(analysis.variables)} variables, "
           f"{len(analysis.alpha_deg) * len(analysis.phi_st_deg)} envelope points")
+    optima = {}
     for deformed in geometries:
         baseline_problem = problem_of(study, deformed)
         start = time.perf_counter()
@@ -53,15 +55,21 @@ def main() -> None:
               f"first evaluation {first:.2f} s (basis, aerodynamics), then {one:.2f} s each")
         for driver in args.drivers.split(","):
             problem = problem_of(study, deformed)
+            # as in the study: a deformed run starts from the initial-geometry optimum
+            warm = optima.get(driver) if deformed else None
             start = time.perf_counter()
             result = run_driver(problem, driver, DriverSettings(
-                max_iterations=analysis.max_iterations, basis_updates=analysis.basis_updates))
+                max_iterations=analysis.max_iterations, basis_updates=analysis.basis_updates),
+                start=warm)
             wall = time.perf_counter() - start
+            if not deformed:
+                optima[driver] = result.values
             solves = sum(e.static_solves for e in problem.cache.values())
             print(f"  {driver:>12}: {wall:7.1f} s, {problem.evaluations:4d} evaluations "
                   f"({wall / max(problem.evaluations, 1) / one:.2f} x one evaluation each), "
                   f"{solves} static solves, {result.basis_updates + 1} bases, mass "
-                  f"{result.evaluation.mass:.4f} kg, feasible {result.feasible}")
+                  f"{result.evaluation.mass:.4f} kg, feasible {result.feasible}"
+                  + (", from the initial-geometry optimum" if warm is not None else ""))
 
 
 if __name__ == "__main__":

@@ -241,6 +241,21 @@ def test_sizing_study_writes_tables_report_and_an_optimum_model_that_reevaluates
         result = json.loads(capsys.readouterr().out)
         assert result["flutter_speed_mps"] >= 22.0 * 1.05 * (1 - 2e-3), row
         assert result["flutter_speed_mps"] == pytest.approx(row.optimum_speed_mps, rel=2e-3)
+    # the deformed run starts from the initial-geometry optimum, and says where that design
+    # falls short once the static deformation is included (checked with `tdesign flutter`)
+    assert runs.set_index("run").started_from["slsqp_deformed"] == "slsqp_initial"
+    records = {(r["inputs"]["parameters"]["driver"], r["inputs"]["parameters"]["geometry"]): r
+               for r in map(json.loads, (p.read_text() for p in (out / "cases").glob("*.json")))}
+    first = records[("slsqp", "deformed")]["outputs"]["history"][0]["values"]
+    chosen = [v["optimum"] for v in records[("slsqp", "initial")]["outputs"]["variables"]]
+    assert first == pytest.approx(chosen, rel=1e-12)
+    row = deformed.iloc[0]
+    assert main(["flutter", str(out / "optimum_models" / "slsqp_initial.yaml"), "--alpha-deg",
+                 str(row.alpha_deg), "--phi-st-deg", str(row.phi_st_deg), "--modes", "8",
+                 "--deformed", "--speed-max", "40", "--speeds", "40", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["flutter_speed_mps"] == pytest.approx(row.start_speed_mps, rel=2e-3)
+    assert "slsqp_initial's optimum with the static deformation" in report
 
 
 def test_an_unreachable_target_is_reported_infeasible_with_the_binding_points(tmp_path):

@@ -56,7 +56,8 @@ class DriverResult:
     driver : its name; values : (n,) the final design; evaluation : on its own modes;
     feasible : every constraint met within ``FEASIBILITY``; message : one line;
     history : one dict per evaluated design (``evaluation``, ``basis``, ``mass_kg``,
-    ``violation``, ``values``); basis_updates : how many times the basis was refreshed.
+    ``violation``, ``values``); basis_updates : how many times the basis was refreshed;
+    start : the design it started from, evaluated on its own modes.
     """
 
     driver: str
@@ -66,6 +67,7 @@ class DriverResult:
     message: str
     history: list = field(default_factory=list)
     basis_updates: int = 0
+    start: DesignEvaluation | None = None
 
     @property
     def binding_points(self) -> list[int]:
@@ -383,6 +385,7 @@ def run_driver(problem: SizingProblem, driver: str,
     current = problem if start is None else problem.with_basis(np.asarray(start, dtype=float))
     start = ((problem.initial if start is None else np.asarray(start, dtype=float))
              - problem.lower) / span
+    first = _Scaled(current, history, 0, observer).evaluation(start)
     move = settings.move_limit
     previous_mass = None
     settled_passes = 0
@@ -420,4 +423,5 @@ def run_driver(problem: SizingProblem, driver: str,
         previous_mass, start = own.mass, u
     feasible = own.violation <= FEASIBILITY
     return DriverResult(driver=driver, values=values, evaluation=own, feasible=feasible,
-                        message=message, history=history, basis_updates=updates)
+                        message=message, history=history, basis_updates=updates,
+                        start=first)

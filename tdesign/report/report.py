@@ -204,6 +204,21 @@ def _deformed_comparison(runs: pd.DataFrame, constraints: pd.DataFrame) -> list[
                 points.itertuples()) or "none") + "; on the initial geometry: " + (", ".join(
                     f"alpha {r.alpha_deg:+g} / phi_st {r.phi_st_deg:+g}" for r in
                     before.itertuples()) or "none"))
+        started = constraints[constraints["run"] == deformed.run]
+        if getattr(deformed, "started_from", None) == reference.run and \
+                "start_speed_mps" in started:
+            # the warm start is the initial-geometry optimum: where it fails with the static
+            # deformation is what moves the optimum
+            short = started[started.start_speed_mps < started.required_speed_mps]
+            lines.append(
+                f"{reference.run}'s optimum with the static deformation: lowest critical speed "
+                f"{started.start_speed_mps.min():.4g} m/s (required "
+                f"{started.required_speed_mps.iloc[0]:.4g}); short at " + (", ".join(
+                    f"alpha {r.alpha_deg:+g} / phi_st {r.phi_st_deg:+g} "
+                    f"({r.start_speed_mps:.2f} m/s, "
+                    f"{100 * (r.start_speed_mps / r.required_speed_mps - 1):+.1f} %)"
+                    for r in short.sort_values("start_speed_mps").itertuples())
+                    or "no point: it stays feasible"))
     return lines
 
 

@@ -101,10 +101,15 @@ def make_cases(study: LoadedStudy) -> list[Case]:
         raw.append(("calibration", analysis.model_dump(mode="json"), {}))
     elif analysis.kind == "sizing":
         spec = analysis.model_dump(mode="json")
-        runs = [(d, "initial") for d in analysis.drivers] + [
-            (d, "deformed") for d in analysis.deformed_drivers]
-        for driver, geometry in runs:
-            raw.append(("sizing", {"driver": driver, "geometry": geometry, "sizing": spec}, {}))
+        for driver in analysis.drivers:
+            raw.append(("sizing", {"driver": driver, "geometry": "initial", "sizing": spec},
+                        {}))
+        for driver in analysis.deformed_drivers:
+            # the run it warm-starts from is named, not its design: keys are known up front
+            source = None if analysis.deformed_start == "baseline" else (
+                driver if driver in analysis.drivers else analysis.drivers[0])
+            raw.append(("sizing", {"driver": driver, "geometry": "deformed", "sizing": spec,
+                                   "start_from": source}, {}))
     elif analysis.kind == "pareto":
         from .pareto import chain_points
 

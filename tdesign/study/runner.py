@@ -112,8 +112,16 @@ def run_study(study: LoadedStudy, output_dir: str | Path, *, workers: int | None
                             report)
         pending = [case for case in cases if case.key not in computed_before]
     else:
+        after = {}
+        if study.spec.analysis.kind == "sizing":
+            # a deformed-geometry run starts from an initial-geometry optimum
+            initial = {c.parameters["driver"]: c.key for c in cases
+                       if c.parameters["geometry"] == "initial"}
+            after = {c.key: initial[c.parameters["start_from"]] for c in pending
+                     if c.parameters.get("start_from")}
         run_cases((case_payload(study, case, str(store.cases_dir)) for case in pending),
-                  workers, scheduler, on_result)
+                  workers, scheduler, on_result, after=after, prepare=warm_start,
+                  finished=finished)
     table = pd.DataFrame([case_row(case, finished[case.key]) for case in cases])
     files = write_tables(study, out, table, [finished[c.key] for c in cases])
     if study.spec.analysis.kind == "calibration":
@@ -152,6 +160,13 @@ def run_study(study: LoadedStudy, output_dir: str | Path, *, workers: int | None
                        summary=summary, computed=len(pending), reused=len(cases) - len(pending))
 
 
+def warm_start(payload: dict, record: dict) -> dict:
+    """``payload`` starting from the optimum of the finished run ``record`` (from the
+    baseline if that run has no design)."""
+    variables = (record.get("outputs") or {}).get("variables")
+    return {**payload, "start": None if not variables else [v["optimum"] for v in variables]}
+
+
 def _run_pareto(study: LoadedStudy, cases: list[Case], store: ResultsStore,
                 finished: dict, workers: int, scheduler: str | None, on_result,
                 progress) -> list[Case]:
@@ -163,12 +178,6 @@ def _run_pareto(study: LoadedStudy, cases: list[Case], store: ResultsStore,
     by_point = {(c.parameters["sweep"], c.parameters["point"], c.parameters["round"]): c
                 for c in cases}
 
-    def start_from(payload: dict, record: dict) -> dict:
-        # the warm start: the optimum of the run this one follows (the baseline if it failed)
-        variables = (record.get("outputs") or {}).get("variables")
-        return {**payload, "start": None if not variables else
-                [v["optimum"] for v in variables]}
-
     def run(batch: list[Case]) -> None:
         pending = [c for c in batch if c.key not in finished]
         after = {}
@@ -177,7 +186,7 @@ def _run_pareto(study: LoadedStudy, cases: list[Case], store: ResultsStore,
             if source is not None:
                 after[case.key] = by_point[(case.parameters["sweep"], *source)].key
         run_cases((case_payload(study, c, str(store.cases_dir)) for c in pending), workers,
-                  scheduler, on_result, after=after, prepare=start_from, finished=finished)
+                  scheduler, on_result, after=after, prepare=warm_start, finished=finished)
 
     run(cases)
     for round_ in range(1, spec["repair_rounds"] + 1):

@@ -221,6 +221,10 @@ def run_sizing(data: dict, source: str, spec: dict, run: dict, settings: dict,
         start=start)
     optimum = result.evaluation
     required = problem_settings.required_speed
+    # the design it started from, on this run's geometry and its own modes: for a deformed
+    # run warm-started from an initial-geometry optimum, the points where that design falls
+    # short are the ones that drive the change
+    started = result.start
     table = []
     for index, point in enumerate(points):
         table.append({
@@ -228,6 +232,7 @@ def run_sizing(data: dict, source: str, spec: dict, run: dict, settings: dict,
             "phi_st_deg": float(np.degrees(point.phi_st)),
             "baseline_speed_mps": float(baseline.speeds[index]),
             "baseline_kind": baseline.kinds[index],
+            "start_speed_mps": float(started.speeds[index]),
             "optimum_speed_mps": float(optimum.speeds[index]),
             "optimum_kind": optimum.kinds[index],
             "optimum_frequency_hz": float(optimum.frequencies_hz[index]),
@@ -249,6 +254,8 @@ def run_sizing(data: dict, source: str, spec: dict, run: dict, settings: dict,
         .to_dict(orient="records")}
     outputs = {
         "driver": run["driver"], "geometry": run["geometry"], "feasible": result.feasible,
+        "started_from": "baseline" if start is None else (
+            f"{run['start_from']}_initial" if run.get("start_from") else "warm start"),
         "mass_kg": optimum.mass, "baseline_mass_kg": baseline.mass,
         "mass_change_pct": 100 * (optimum.mass / baseline.mass - 1),
         "min_speed_mps": float(optimum.speeds.min()), "required_speed_mps": required,

@@ -34,7 +34,7 @@ def sizing_tables(records: list[dict]) -> dict[str, pd.DataFrame]:
         runs.append({"run": name, "driver": parameters.get("driver"),
                      "geometry": parameters.get("geometry"), "status": record["status"],
                      **{k: outputs.get(k) for k in (
-                         "feasible", "mass_kg", "baseline_mass_kg", "mass_change_pct",
+                         "started_from", "feasible", "mass_kg", "baseline_mass_kg", "mass_change_pct",
                          "min_speed_mps", "required_speed_mps", "evaluations",
                          "designs_evaluated", "basis_updates", "static_solves")},
                      "message": record["message"]})

@@ -244,6 +244,10 @@ class SizingAnalysisSpec(_EnvelopeSizingSpec):
                                   "ipopt, scp: each sizes on the initial geometry")
     deformed_drivers: list[Driver] = Field(default_factory=list, description="drivers that "
                                            "also size with the static deformation included")
+    deformed_start: Literal["initial_optimum", "baseline"] = Field(
+        "initial_optimum", description="where a deformed-geometry run starts: the "
+        "initial-geometry optimum of the same driver (of the first driver if that one does "
+        "not size on the initial geometry), or the baseline")
 
     @model_validator(mode="after")
     def _speeds(self) -> "SizingAnalysisSpec":
