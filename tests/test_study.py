@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -9,6 +10,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 import yaml
@@ -315,6 +317,54 @@ def test_calibration_reaches_its_targets_and_writes_a_model_that_reproduces_them
     assert found["rotation of rudder"] == pytest.approx(0.8 * rotation, rel=1e-4)
     table = pd.read_csv(out / "calibration_frequencies.csv")
     assert table.error_pct.abs().max() < 0.01
+
+
+def test_a_scale_parameter_keeps_the_distribution_and_the_global_search_finds_it(tmp_path,
+                                                                                capsys):
+    """A `scale` parameter multiplies a group of fields by one factor; differential evolution
+    followed by the least-squares polish reaches the target; the factor is reported."""
+    from test_structure_file import SMALL
+    from tdesign.structure.modes import modal_analysis
+    from tdesign.study.model_file import load_model
+    from tdesign.study.yaml_io import YamlDocument
+
+    model_path = tmp_path / "small.yaml"
+    model_path.write_text(SMALL)
+
+    def bending(path):
+        modes = modal_analysis(load_model(path).structure, 6)
+        return float([f for f, l in zip(modes.frequencies_hz, modes.labels)
+                      if l.description == "bending of fin"][0])
+
+    group = ["structure.units.fin.rigid_sections[*].mass_kg",
+             "structure.units.fin.rigid_sections[*].inertia_kgm2[*]"]
+    study = {"name": "calibrate_scale", "model": str(model_path), "analysis": {
+        "kind": "calibration", "n_modes": 6,
+        "frequencies": [{"symmetry": "antisymmetric", "description": "bending of fin",
+                         "frequency_hz": 0.85 * bending(model_path)}],
+        "parameters": [{"name": "fin_masses", "scale": group, "min": 0.2, "max": 20.0}],
+        "global_search": {"generations": 4, "population": 5, "seed": 1}}}
+    path = tmp_path / "calibration.yaml"
+    path.write_text(yaml.safe_dump(study, sort_keys=False))
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out)]) == 0, capsys.readouterr().err
+    assert bending(out / "calibrated_model.yaml") == pytest.approx(
+        study["analysis"]["frequencies"][0]["frequency_hz"], rel=1e-4)
+    before = YamlDocument(model_path).data["structure"]["units"][0]["rigid_sections"][0]
+    after = YamlDocument(out / "calibrated_model.yaml").data["structure"]["units"][0][
+        "rigid_sections"][0]
+    factors = np.array([after["mass_kg"] / before["mass_kg"]] + [
+        a / b for a, b in zip(after["inertia_kgm2"], before["inertia_kgm2"])])
+    assert factors == pytest.approx(factors[0], rel=1e-9) and factors[0] > 1.2
+    record = next(json.loads(p.read_text()) for p in (out / "cases").glob("*.json"))
+    assert record["outputs"]["searched"]["fin_masses"] == pytest.approx(factors[0], rel=1e-9)
+    # a factor's range must hold 1 (where it starts), and a parameter is a path or a scale
+    for change in ({"min": 2.0}, {"path": "structure.units.fin.spar.height_m"}):
+        study["analysis"]["parameters"] = [{"name": "fin_masses", "scale": group, "min": 0.2,
+                                            "max": 20.0, **change}]
+        path.write_text(yaml.safe_dump(study, sort_keys=False))
+        assert main(["validate", str(path)]) == 2
+        assert "analysis.parameters[0]" in capsys.readouterr().err
 
 
 def test_parameter_paths_select_by_name_position_and_every_entry():

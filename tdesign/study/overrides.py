@@ -111,3 +111,42 @@ def read_value(data: dict, path: str):
     if isinstance(node, (dict, list)):
         raise OverrideError(path, f"{path} is a group of fields, not a number")
     return node
+
+
+def concrete_paths(data: dict, path: str) -> list[str]:
+    """``path`` with every ``[*]`` expanded into the positions of its list in ``data``."""
+    steps = path_steps(path)
+    if EVERY not in steps:
+        return [path]
+    found: list[str] = []
+
+    def walk(node, rest: list, text: str) -> None:
+        if not rest:
+            found.append(text)
+            return
+        step = rest[0]
+        if step == EVERY:
+            if not isinstance(node, list) or not node:
+                raise OverrideError(path, f"{text or 'the top level'} is not a list to take "
+                                    "[*] of")
+            for index, item in enumerate(node):
+                walk(item, rest[1:], f"{text}[{index}]")
+            return
+        child = _select(node, step, path, text)
+        walk(child, rest[1:], f"{text}[{step}]" if isinstance(step, int)
+             else (f"{text}.{step}" if text else step))
+
+    walk(data, steps, "")
+    return found
+
+
+def scaled_fields(data: dict, paths: list[str], factor: float) -> dict[str, float]:
+    """{concrete path: its value in ``data`` times ``factor``} for every field of ``paths``."""
+    changes: dict[str, float] = {}
+    for path in paths:
+        for field in concrete_paths(data, path):
+            value = read_value(data, field)
+            if not isinstance(value, (int, float)) or isinstance(value, bool):
+                raise OverrideError(path, f"{field} is not a number to scale")
+            changes[field] = float(value) * factor
+    return changes

@@ -19,7 +19,7 @@ from pydantic import Field, field_validator, model_validator
 
 from ..errors import InputError
 from .model_file import LoadedModel, model_from_data
-from .overrides import apply_overrides, OverrideError
+from .overrides import apply_overrides, OverrideError, scaled_fields
 from .schema_types import Count, Number, PositiveNumber, Strict
 from .yaml_io import YamlDocument
 
@@ -165,9 +165,36 @@ class StaticTargetSpec(Strict):
 
 
 class CalibrationParameterSpec(Strict):
-    path: str = Field(min_length=1, description="model field (parameter path), > 0")
-    min: PositiveNumber = Field(description="lower bound")
+    """One searched number: a model field itself, or a factor on a group of fields."""
+
+    name: str | None = Field(None, description="name in reports (default: the path)")
+    path: str | None = Field(None, min_length=1, description="model field (parameter path), "
+                             "> 0, searched between min and max")
+    scale: list[str] | None = Field(None, min_length=1, description="model fields (paths, "
+                                    "`[*]` allowed) multiplied by one factor, searched between "
+                                    "min and max; their distribution is kept")
+    min: PositiveNumber = Field(description="lower bound (of the value, or of the factor)")
     max: PositiveNumber = Field(description="upper bound")
+
+    @model_validator(mode="after")
+    def _one_kind(self) -> "CalibrationParameterSpec":
+        if (self.path is None) == (self.scale is None):
+            raise ValueError("give either `path` or `scale`")
+        if self.scale is not None and not self.min <= 1.0 <= self.max:
+            raise ValueError("a scale factor starts at 1: min <= 1 <= max")
+        return self
+
+    @property
+    def label(self) -> str:
+        return self.name or self.path or f"scale of {self.scale[0]}"
+
+
+class GlobalSearchSpec(Strict):
+    """A differential-evolution stage before the least-squares polish."""
+
+    generations: Count = Field(30, description="generations at most")
+    population: Count = Field(6, description="population per searched number")
+    seed: int = Field(0, description="random seed (the search is reproducible)")
 
 
 class CalibrationAnalysisSpec(Strict):
@@ -180,6 +207,9 @@ class CalibrationAnalysisSpec(Strict):
                                                    "k-th target with a description matches "
                                                    "the k-th such mode")
     static: StaticTargetSpec | None = Field(None, description="static tip-deflection target")
+    global_search: GlobalSearchSpec | None = Field(
+        None, description="differential evolution over the bounds first (mode matching makes "
+        "the residual jump where modes trade places, so a local search stalls)")
     n_modes: Count = Field(24, description="modes computed for the matching")
     max_evaluations: Count = Field(300, description="model evaluations at most")
 
@@ -444,7 +474,9 @@ def load_study(path: str | Path) -> LoadedStudy:
             probe = (parameter.values[0] if getattr(parameter, "values", None)
                      else parameter.min)
             try:
-                model_from_data(apply_overrides(data, {parameter.path: probe}), str(model_path))
+                changes = ({parameter.path: probe} if getattr(parameter, "path", None)
+                           else scaled_fields(data, parameter.scale, probe))
+                model_from_data(apply_overrides(data, changes), str(model_path))
             except OverrideError as error:
                 raise document.error(str(error), ("analysis", "parameters", index, "path")) \
                     from None

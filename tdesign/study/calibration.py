@@ -1,0 +1,179 @@
+"""Calibration of a model to published natural frequencies (and a static deflection).
+
+The searched numbers are model fields (``path``) or factors on groups of fields (``scale``: a
+spar's stiffnesses along its span, the masses of a unit's rigid sections), all on a log
+scale.  The residual has two entries per frequency target -- the log frequency error and a
+mode-content mismatch (see :func:`match_modes`) -- and one for a static tip deflection.
+Matching modes to targets makes the residual jump where two modes trade places, so a local
+least-squares search can stall on a wrong pairing; ``global_search`` runs differential
+evolution over the bounds first and polishes its best point by least squares.
+
+Frequencies do not change when every stiffness and every mass is multiplied by the same
+number; the static deflection does (inversely), so it fixes the model's absolute scale.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+LABEL_MISMATCH = 1.0     # residual added when a target gets a mode of another description
+
+
+def match_modes(modes, targets: list[dict]) -> list[tuple[dict, float | None, str | None, float]]:
+    """Pair targets with distinct modes of the right symmetry (an assignment problem).
+
+    The cost of a pair is the log frequency error plus a content mismatch: ``LABEL_MISMATCH``
+    times how far the share of the mode's energy in the target's description falls short of
+    the largest share of any other description (zero when the mode is labelled as the target
+    wants).  A target takes the nearest mode of its own kind and falls back to another mode of
+    its symmetry only when none of its kind is near; the shares vary smoothly with the
+    parameters, so the residual does too while modes reorder and trade content.  Returns
+    (target, frequency, description, mismatch) per target.
+    """
+    from scipy.optimize import linear_sum_assignment
+
+    frequencies = np.asarray(modes.frequencies_hz)
+    shares = modes.energy_shares
+    mismatch = np.zeros((len(targets), len(frequencies)))
+    for i, target in enumerate(targets):
+        own = modes.share(target["description"])
+        others = np.max([value for name, value in shares.items()
+                         if name != target["description"]], axis=0, initial=0.0)
+        mismatch[i] = LABEL_MISMATCH * np.clip(others - own, 0.0, None)
+    cost = np.full((len(targets), len(frequencies)), 1e6)
+    for i, target in enumerate(targets):
+        for j, (f, label) in enumerate(zip(frequencies, modes.labels)):
+            if target["symmetry"] not in ("any", label.symmetry) or f <= 0:
+                continue
+            cost[i, j] = abs(np.log(f / target["frequency_hz"])) + mismatch[i, j]
+    rows, columns = linear_sum_assignment(cost)
+    chosen = dict(zip(rows, columns))
+    pairs = []
+    for i, target in enumerate(targets):
+        j = chosen.get(i)
+        if j is None or cost[i, j] >= 1e6:
+            pairs.append((target, None, None, LABEL_MISMATCH))
+        else:
+            pairs.append((target, float(frequencies[j]), modes.labels[j].description,
+                          float(mismatch[i, j])))
+    return pairs
+
+
+
+def _changes(data: dict, parameters: list[dict], log_values: np.ndarray) -> dict[str, float]:
+    """{concrete path: value} of the searched numbers ``log_values``."""
+    from .overrides import scaled_fields
+
+    changes: dict[str, float] = {}
+    for parameter, value in zip(parameters, np.exp(log_values)):
+        if parameter.get("path"):
+            changes[parameter["path"]] = float(value)
+        else:
+            changes.update(scaled_fields(data, parameter["scale"], float(value)))
+    return changes
+
+
+def _label(parameter: dict) -> str:
+    return parameter.get("name") or parameter.get("path") or f"scale of {parameter['scale'][0]}"
+
+
+def calibrate(data: dict, source: str, spec: dict, settings: dict) -> dict:
+    """One calibration analysis ``spec`` (its JSON dump) on model ``data``."""
+    from scipy.optimize import differential_evolution, least_squares
+
+    from ..aeroelastic.analysis import condition_from_degrees
+    from ..aeroelastic.static import static_equilibrium
+    from ..structure.assembly import assemble
+    from ..structure.modes import modal_analysis
+    from .model_file import model_from_data
+    from .overrides import apply_overrides, read_value
+
+    parameters = spec["parameters"]
+    start = np.array([np.log(float(read_value(data, p["path"]))) if p.get("path") else 0.0
+                      for p in parameters])
+    lower = np.log([p["min"] for p in parameters])
+    upper = np.log([p["max"] for p in parameters])
+    start = np.clip(start, lower + 1e-12, upper - 1e-12)
+    static = spec.get("static")
+    history: list[float] = []
+
+    # Targets measured on another configuration (a free hinge, Table 3) are matched on the
+    # spectrum of that configuration, one modal analysis per configuration.
+    configurations: dict[str, dict] = {}
+    for target in spec["frequencies"]:
+        configurations.setdefault(json.dumps(target.get("configuration") or {}, sort_keys=True),
+                                  target.get("configuration") or {})
+
+    def evaluate(log_values: np.ndarray):
+        values = _changes(data, parameters, log_values)
+        changed = apply_overrides(data, values)
+        model = model_from_data(changed, source).aeroelastic()
+        found = {}
+        for key, configuration in configurations.items():
+            structure = (model_from_data(apply_overrides(changed, configuration), source)
+                         .aeroelastic().structure if configuration else model.structure)
+            group = [t for t in spec["frequencies"] if json.dumps(
+                t.get("configuration") or {}, sort_keys=True) == key]
+            found.update({id(t): pair for t, pair in zip(group, match_modes(
+                modal_analysis(assemble(structure), spec["n_modes"]), group))})
+        pairs = [found[id(t)] for t in spec["frequencies"]]
+        # The frequency error and the content mismatch are separate residuals: added into
+        # one, a low frequency could cancel a wrong mode shape.
+        residual = [value for t, f, label, mismatch in pairs for value in (
+            np.log(10.0) if f is None else np.log(f / t["frequency_hz"]), mismatch)]
+        deflection = None
+        if static:
+            at = model.with_setting(np.radians(static["phi_st_deg"]))
+            structure_modes = modal_analysis(assemble(at.structure), settings["n_modes"])
+            result = static_equilibrium(at, condition_from_degrees(
+                static["alpha_deg"], 0.0, {}, static["speed_mps"], settings["density_kgpm3"]),
+                structure_modes)
+            tips = result.tip_displacements().set_index("surface")
+            deflection = float(tips.loc[static["surface"], static["component"]])
+            ratio = max(deflection / static["target_m"], 1e-6) if result.converged else 1e-6
+            residual.append(static["weight"] * np.log(ratio))
+        return np.array(residual), values, pairs, deflection
+
+    def residuals(log_values: np.ndarray) -> np.ndarray:
+        residual = evaluate(log_values)[0]
+        history.append(float(np.sqrt(np.mean(residual**2))))
+        return residual
+
+    evaluations = 0
+    search = spec.get("global_search")
+    if search:
+        found = differential_evolution(
+            lambda z: float(np.sum(residuals(z) ** 2)), list(zip(lower, upper)), x0=start,
+            maxiter=search["generations"], popsize=search["population"],
+            seed=search["seed"], polish=False, updating="deferred", tol=1e-10)
+        start, evaluations = found.x, int(found.nfev)
+    solution = least_squares(residuals, start, bounds=(lower, upper), x_scale=1.0,
+                             max_nfev=spec["max_evaluations"], diff_step=1e-4)
+    evaluations += int(solution.nfev)
+    residual, values, pairs, deflection = evaluate(solution.x)
+    table = [{"symmetry": t["symmetry"], "description": t["description"],
+              "target_hz": t["frequency_hz"], "computed_hz": f, "computed_description": label,
+              "error_pct": None if f is None else 100 * (f / t["frequency_hz"] - 1)}
+             for t, f, label, _ in pairs]
+    worst = max((abs(row["error_pct"]) for row in table if row["error_pct"] is not None),
+                default=float("inf"))
+    unmatched = sum(row["computed_hz"] is None or row["computed_description"]
+                    != row["description"] for row in table)
+    outputs = {"parameters": values,
+               "searched": {_label(p): float(v) for p, v in zip(parameters,
+                                                                np.exp(solution.x))},
+               "frequencies": table, "worst_error_pct": worst,
+               "unmatched": unmatched, "evaluations": evaluations,
+               "rms_log_error": float(np.sqrt(np.mean(residual**2))), "history": history,
+               "optimizer_message": solution.message}
+    if static:
+        outputs["static"] = {"computed_m": deflection, "target_m": static["target_m"],
+                             "error_pct": None if deflection is None else
+                             100 * (deflection / static["target_m"] - 1)}
+    message = (f"worst frequency error {worst:.2f} % after {evaluations} evaluations"
+               + (f", {unmatched} targets matched to a mode of another description or none"
+                  if unmatched else ""))
+    return {"status": "ok" if unmatched == 0 else "diverged", "message": message,
+            "outputs": outputs}
