@@ -367,6 +367,73 @@ def test_a_scale_parameter_keeps_the_distribution_and_the_global_search_finds_it
         assert "analysis.parameters[0]" in capsys.readouterr().err
 
 
+def overall_scale(units=("fin", "rudder", "stabilizer", "elevator")) -> list[str]:
+    """Every stiffness and mass of the reference model: the materials, the rigid sections,
+    the balance masses and the actuator springs."""
+    material = "structure.materials.aluminium"
+    paths = [f"{material}.youngs_modulus_pa", f"{material}.shear_modulus_pa",
+             f"{material}.density_kgpm3",
+             "structure.hinges.rudder.attachments[1].actuator_stiffness_nmprad",
+             "structure.hinges.elevator.attachments[2].actuator_stiffness_nmprad",
+             "structure.units.rudder.balance_masses[*].mass_kg",
+             "structure.units.elevator.balance_masses[*].mass_kg"]
+    for unit in units:
+        paths += [f"structure.units.{unit}.rigid_sections[*].mass_kg",
+                  f"structure.units.{unit}.rigid_sections[*].inertia_kgm2[*]"]
+    return paths
+
+
+def test_the_static_target_sets_the_overall_scale_that_frequencies_cannot_see(tmp_path,
+                                                                             capsys):
+    """Multiplying every stiffness and mass by one factor leaves the frequencies as they
+    are and divides the static deflection by it: `fit_by` finds that factor after the
+    frequency fit; a group that is not an overall scale is refused."""
+    from tdesign.structure.modes import modal_analysis
+    from tdesign.study.model_file import load_model
+
+    def spectrum(path):
+        modes = modal_analysis(load_model(path).structure, 8)
+        return {l.description + l.symmetry: f for f, l in zip(modes.frequencies_hz[::-1],
+                                                              modes.labels[::-1])}
+
+    before = spectrum(MODEL)
+    rotation = before["rotation of rudderantisymmetric"]
+    study = {"name": "calibrate_static", "model": str(MODEL), "analysis": {
+        "kind": "calibration", "n_modes": 8, "max_evaluations": 20,
+        "frequencies": [{"symmetry": "antisymmetric", "description": "rotation of rudder",
+                         "frequency_hz": float(0.9 * rotation)}],
+        "parameters": [{"path": "structure.hinges.rudder.attachments[1]."
+                                "actuator_stiffness_nmprad", "min": 5.0, "max": 200.0},
+                       {"name": "overall", "scale": overall_scale(), "min": 0.2, "max": 5.0}],
+        "static": {"speed_mps": 25.5, "phi_st_deg": 12.0, "surface": "stabilizer_right",
+                   "component": "dy_m", "target_m": 0.08, "fit_by": "overall"}},
+        "settings": {"n_modes": 12}}
+    path = tmp_path / "calibration.yaml"
+    path.write_text(yaml.safe_dump(study, sort_keys=False))
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out)]) == 0, capsys.readouterr().err
+    record = next(json.loads(p.read_text()) for p in (out / "cases").glob("*.json"))
+    assert record["outputs"]["static"]["computed_m"] == pytest.approx(0.08, rel=2e-3)
+    factor = record["outputs"]["searched"]["overall"]
+    assert 0.5 < factor < 0.9          # the model deflects 57 mm: softer and lighter
+    after = spectrum(out / "calibrated_model.yaml")
+    assert after["rotation of rudderantisymmetric"] == pytest.approx(0.9 * rotation,
+                                                                     rel=1e-4)
+    assert after["bending of finantisymmetric"] == pytest.approx(
+        before["bending of finantisymmetric"], rel=1e-5)   # moved only by the rudder
+    capsys.readouterr()
+    assert main(["static", str(out / "calibrated_model.yaml"), "--phi-st-deg", "12",
+                 "--speed", "25.5", "--modes", "12", "--json"]) == 0
+    tips = json.loads(capsys.readouterr().out)["tip_displacements"]
+    assert [t["dy_m"] for t in tips if t["surface"] == "stabilizer_right"][0] == \
+        pytest.approx(0.08, rel=2e-3)
+    # leaving out the stabilizer's masses makes it no overall scale
+    study["analysis"]["parameters"][1]["scale"] = overall_scale(("fin", "rudder", "elevator"))
+    path.write_text(yaml.safe_dump(study, sort_keys=False))
+    assert main(["validate", str(path)]) == 2
+    assert "analysis.static.fit_by" in capsys.readouterr().err
+
+
 def test_parameter_paths_select_by_name_position_and_every_entry():
     from tdesign.study.overrides import OverrideError, apply_overrides, read_value
     data = yaml.safe_load(MODEL.read_text())

@@ -63,20 +63,48 @@ def match_modes(modes, targets: list[dict]) -> list[tuple[dict, float | None, st
 
 
 def _changes(data: dict, parameters: list[dict], log_values: np.ndarray) -> dict[str, float]:
-    """{concrete path: value} of the searched numbers ``log_values``."""
-    from .overrides import scaled_fields
+    """{concrete path: value} of the searched numbers ``log_values``: the ``path`` parameters
+    set their fields, then each ``scale`` multiplies what its fields hold by then (the
+    model's value, a path parameter's, or an earlier scale's: overlapping factors
+    multiply)."""
+    from .overrides import concrete_paths, read_value
 
     changes: dict[str, float] = {}
     for parameter, value in zip(parameters, np.exp(log_values)):
         if parameter.get("path"):
-            changes[parameter["path"]] = float(value)
-        else:
-            changes.update(scaled_fields(data, parameter["scale"], float(value)))
+            changes.update({field: float(value)
+                            for field in concrete_paths(data, parameter["path"])})
+    for parameter, value in zip(parameters, np.exp(log_values)):
+        for path in parameter.get("scale") or ():
+            for field in concrete_paths(data, path):
+                held = changes.get(field, read_value(data, field))
+                changes[field] = float(held) * float(value)
     return changes
 
 
 def _label(parameter: dict) -> str:
     return parameter.get("name") or parameter.get("path") or f"scale of {parameter['scale'][0]}"
+
+
+def overall_scale_problem(data: dict, source: str, spec: dict) -> str | None:
+    """Why ``static.fit_by`` of calibration ``spec`` is not an overall scale (``None`` if it
+    is): doubling it must leave every natural frequency unchanged."""
+    from ..structure.assembly import assemble
+    from ..structure.modes import modal_analysis
+    from .model_file import model_from_data
+    from .overrides import apply_overrides
+
+    parameter = next(p for p in spec["parameters"] if p.get("name") == spec["static"]["fit_by"])
+    count = min(spec["n_modes"], 12)
+    base = modal_analysis(assemble(model_from_data(data, source).structure), count)
+    doubled = modal_analysis(assemble(model_from_data(apply_overrides(
+        data, _changes(data, [parameter], np.array([np.log(2.0)]))), source).structure), count)
+    change = np.abs(doubled.frequencies_hz / np.maximum(base.frequencies_hz, 1e-12) - 1.0)
+    if np.max(change[base.frequencies_hz > 0]) > 1e-6:
+        return (f"{parameter['name']} changes the natural frequencies (by up to "
+                f"{100 * change.max():.3g} % when doubled): it must scale every stiffness and "
+                "every mass of the model together")
+    return None
 
 
 def calibrate(data: dict, source: str, spec: dict, settings: dict) -> dict:
@@ -106,7 +134,20 @@ def calibrate(data: dict, source: str, spec: dict, settings: dict) -> dict:
         configurations.setdefault(json.dumps(target.get("configuration") or {}, sort_keys=True),
                                   target.get("configuration") or {})
 
-    def evaluate(log_values: np.ndarray):
+    fit_by = static.get("fit_by") if static else None
+    overall = next((i for i, p in enumerate(parameters) if fit_by and p.get("name") == fit_by),
+                   None)
+    searched = [i for i in range(len(parameters)) if i != overall]
+
+    def full(log_values: np.ndarray, scale: float = 0.0) -> np.ndarray:
+        # the searched numbers with the overall scale's log put back in its place
+        values = np.zeros(len(parameters))
+        values[searched] = log_values
+        if overall is not None:
+            values[overall] = scale
+        return values
+
+    def evaluate(log_values: np.ndarray, with_static: bool = True):
         values = _changes(data, parameters, log_values)
         changed = apply_overrides(data, values)
         model = model_from_data(changed, source).aeroelastic()
@@ -124,7 +165,7 @@ def calibrate(data: dict, source: str, spec: dict, settings: dict) -> dict:
         residual = [value for t, f, label, mismatch in pairs for value in (
             np.log(10.0) if f is None else np.log(f / t["frequency_hz"]), mismatch)]
         deflection = None
-        if static:
+        if static and with_static:
             at = model.with_setting(np.radians(static["phi_st_deg"]))
             structure_modes = modal_analysis(assemble(at.structure), settings["n_modes"])
             result = static_equilibrium(at, condition_from_degrees(
@@ -137,22 +178,38 @@ def calibrate(data: dict, source: str, spec: dict, settings: dict) -> dict:
         return np.array(residual), values, pairs, deflection
 
     def residuals(log_values: np.ndarray) -> np.ndarray:
-        residual = evaluate(log_values)[0]
+        # the overall scale (``fit_by``) is not searched here: the static target sets it
+        residual = evaluate(full(log_values), with_static=overall is None)[0]
         history.append(float(np.sqrt(np.mean(residual**2))))
         return residual
 
     evaluations = 0
     search = spec.get("global_search")
+    bounds = (lower[searched], upper[searched])
+    start_searched = start[searched]
     if search:
         found = differential_evolution(
-            lambda z: float(np.sum(residuals(z) ** 2)), list(zip(lower, upper)), x0=start,
-            maxiter=search["generations"], popsize=search["population"],
+            lambda z: float(np.sum(residuals(z) ** 2)), list(zip(*bounds)),
+            x0=start_searched, maxiter=search["generations"], popsize=search["population"],
             seed=search["seed"], polish=False, updating="deferred", tol=1e-10)
-        start, evaluations = found.x, int(found.nfev)
-    solution = least_squares(residuals, start, bounds=(lower, upper), x_scale=1.0,
+        start_searched, evaluations = found.x, int(found.nfev)
+    solution = least_squares(residuals, start_searched, bounds=bounds, x_scale=1.0,
                              max_nfev=spec["max_evaluations"], diff_step=1e-4)
     evaluations += int(solution.nfev)
-    residual, values, pairs, deflection = evaluate(solution.x)
+    scale = 0.0
+    if overall is not None:
+        # deflection ~ 1 / overall scale (the loads do not depend on the structure, and the
+        # geometric nonlinearity is mild): a few fixed-point steps
+        for _ in range(8):
+            deflection = evaluate(full(solution.x, scale))[3]
+            if deflection is None or deflection * static["target_m"] <= 0.0:
+                break
+            ratio = deflection / static["target_m"]
+            scale = float(np.clip(scale + np.log(ratio), lower[overall], upper[overall]))
+            if abs(ratio - 1.0) <= 1e-3:
+                break
+    final = full(solution.x, scale)
+    residual, values, pairs, deflection = evaluate(final)
     table = [{"symmetry": t["symmetry"], "description": t["description"],
               "target_hz": t["frequency_hz"], "computed_hz": f, "computed_description": label,
               "error_pct": None if f is None else 100 * (f / t["frequency_hz"] - 1)}
@@ -162,8 +219,7 @@ def calibrate(data: dict, source: str, spec: dict, settings: dict) -> dict:
     unmatched = sum(row["computed_hz"] is None or row["computed_description"]
                     != row["description"] for row in table)
     outputs = {"parameters": values,
-               "searched": {_label(p): float(v) for p, v in zip(parameters,
-                                                                np.exp(solution.x))},
+               "searched": {_label(p): float(v) for p, v in zip(parameters, np.exp(final))},
                "frequencies": table, "worst_error_pct": worst,
                "unmatched": unmatched, "evaluations": evaluations,
                "rms_log_error": float(np.sqrt(np.mean(residual**2))), "history": history,

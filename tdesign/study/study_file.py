@@ -162,6 +162,10 @@ class StaticTargetSpec(Strict):
     component: Literal["dx_m", "dy_m", "dz_m"] = Field("dy_m", description="tip component")
     target_m: Number = Field(description="target tip displacement (m)")
     weight: PositiveNumber = Field(1.0, description="weight against one frequency")
+    fit_by: str | None = Field(None, description="name of a `scale` parameter that scales "
+                               "every stiffness and mass together: frequencies cannot see "
+                               "it, so it is left out of the frequency fit and set "
+                               "afterwards to meet this target (a few static solves)")
 
 
 class CalibrationParameterSpec(Strict):
@@ -218,6 +222,10 @@ class CalibrationAnalysisSpec(Strict):
         for index, parameter in enumerate(self.parameters):
             if parameter.min >= parameter.max:
                 raise ValueError(f"parameters[{index}]: min must be below max")
+        fit_by = self.static.fit_by if self.static else None
+        if fit_by is not None and not any(p.name == fit_by and p.scale
+                                          for p in self.parameters):
+            raise ValueError(f"static.fit_by: no `scale` parameter named {fit_by!r}")
         return self
 
 
@@ -484,6 +492,12 @@ def load_study(path: str | Path) -> LoadedStudy:
                 raise document.error(f"makes the model invalid: {error.field}: "
                                      f"{error.message}",
                                      ("analysis", "parameters", index, "path")) from None
+    if analysis.kind == "calibration" and analysis.static and analysis.static.fit_by:
+        from .calibration import overall_scale_problem
+
+        problem = overall_scale_problem(data, str(model_path), analysis.model_dump(mode="json"))
+        if problem:
+            raise document.error(problem, ("analysis", "static", "fit_by"))
     if analysis.kind in ("sizing", "pareto"):
         from .sizing import check_variables
 
