@@ -358,6 +358,15 @@ def test_a_scale_parameter_keeps_the_distribution_and_the_global_search_finds_it
     assert factors == pytest.approx(factors[0], rel=1e-9) and factors[0] > 1.2
     record = next(json.loads(p.read_text()) for p in (out / "cases").glob("*.json"))
     assert record["outputs"]["searched"]["fin_masses"] == pytest.approx(factors[0], rel=1e-9)
+    # interrupted at its last evaluation: the re-run replays every evaluation from the log
+    log = next((out / "cases").glob("*.evaluations.jsonl"))
+    lines = log.read_text().count("\n")
+    assert lines > 20
+    next(p for p in (out / "cases").glob("*.json")).unlink()
+    assert main(["run", str(path), "--out", str(out)]) == 0
+    assert log.read_text().count("\n") == lines
+    again = next(json.loads(p.read_text()) for p in (out / "cases").glob("*.json"))
+    assert again["outputs"]["searched"] == record["outputs"]["searched"]
     # a factor's range must hold 1 (where it starts), and a parameter is a path or a scale
     for change in ({"min": 2.0}, {"path": "structure.units.fin.spar.height_m"}):
         study["analysis"]["parameters"] = [{"name": "fin_masses", "scale": group, "min": 0.2,

@@ -107,8 +107,16 @@ def overall_scale_problem(data: dict, source: str, spec: dict) -> str | None:
     return None
 
 
-def calibrate(data: dict, source: str, spec: dict, settings: dict) -> dict:
-    """One calibration analysis ``spec`` (its JSON dump) on model ``data``."""
+def calibrate(data: dict, source: str, spec: dict, settings: dict,
+              checkpoint: str | None = None) -> dict:
+    """One calibration analysis ``spec`` (its JSON dump) on model ``data``.
+
+    ``checkpoint``: a file the residual of every evaluation is appended to; a re-run (the
+    searches are deterministic) takes them from it instead of recomputing."""
+    import hashlib
+
+    from .store import EvaluationLog
+
     from scipy.optimize import differential_evolution, least_squares
 
     from ..aeroelastic.analysis import condition_from_degrees
@@ -177,9 +185,17 @@ def calibrate(data: dict, source: str, spec: dict, settings: dict) -> dict:
             residual.append(static["weight"] * np.log(ratio))
         return np.array(residual), values, pairs, deflection
 
+    log = EvaluationLog(checkpoint)
+
     def residuals(log_values: np.ndarray) -> np.ndarray:
         # the overall scale (``fit_by``) is not searched here: the static target sets it
-        residual = evaluate(full(log_values), with_static=overall is None)[0]
+        key = hashlib.sha256(np.ascontiguousarray(log_values, dtype=float).tobytes()
+                             ).hexdigest()[:24]
+        if key in log:
+            residual = np.array(log[key])
+        else:
+            residual = evaluate(full(log_values), with_static=overall is None)[0]
+            log[key] = residual.tolist()
         history.append(float(np.sqrt(np.mean(residual**2))))
         return residual
 

@@ -150,7 +150,8 @@ def pareto_case(study: LoadedStudy, point, index: int) -> Case:
 def case_payload(study: LoadedStudy, case: Case, checkpoint_dir: str | None = None) -> dict:
     """Everything a worker needs to evaluate ``case`` (plain, picklable data).
 
-    ``checkpoint_dir``: where a long case (sizing) logs its progress for a resume.
+    ``checkpoint_dir``: where a long case (sizing, calibration) logs its progress for a
+    resume.
     """
     return {"model_data": study.model_data, "model_path": study.model_path,
             "kind": case.kind, "parameters": case.parameters, "overrides": case.overrides,
@@ -254,7 +255,8 @@ def evaluate_case(payload: dict) -> dict:
             elif kind == "calibration":
                 from .calibration import calibrate
 
-                record = calibrate(data, payload["model_path"], parameters, settings)
+                record = calibrate(data, payload["model_path"], parameters, settings,
+                                   payload.get("checkpoint"))
             elif kind in ("sizing", "pareto"):
                 from .sizing import run_sizing
 

@@ -16,10 +16,7 @@ interrupted run replays them instead of recomputing (the drivers are determinist
 
 from __future__ import annotations
 
-import json
-import os
 from collections.abc import MutableMapping
-from pathlib import Path
 
 import numpy as np
 
@@ -27,6 +24,7 @@ from ..design.parameters import (ActuatorStiffness, BalanceMassValue, DesignPara
                                  SparDimension)
 from ..errors import InputError
 from .overrides import OverrideError, apply_overrides, path_steps, read_value
+from .store import EvaluationLog
 
 SIZING_FIELDS = ("structure.units.<unit>.spar.width_m / height_m",
                  "structure.units.<unit>.spar[<i>].width_m / height_m",
@@ -127,44 +125,6 @@ def design_overrides(variables, values) -> dict[str, float]:
     """{path: value} that puts design ``values`` into the model file."""
     return {path: float(value) for variable, value in zip(variables, values)
             for path in variable_paths(variable)}
-
-
-class EvaluationLog(MutableMapping):
-    """Evaluations by key, kept in memory and appended to a JSON-lines file as they come.
-
-    A line cut short by an interruption is ignored on reading; everything before it is kept.
-    """
-
-    def __init__(self, path: str | Path | None) -> None:
-        self.path = None if path is None else Path(path)
-        self.entries: dict = {}
-        if self.path is not None and self.path.exists():
-            for line in self.path.read_text().splitlines():
-                try:
-                    entry = json.loads(line)
-                except json.JSONDecodeError:
-                    continue
-                self.entries[entry["key"]] = entry["evaluation"]
-
-    def __getitem__(self, key):
-        return self.entries[key]
-
-    def __setitem__(self, key, value) -> None:
-        self.entries[key] = value
-        if self.path is not None:
-            with self.path.open("a") as stream:
-                stream.write(json.dumps({"key": key, "evaluation": value}) + "\n")
-                stream.flush()
-                os.fsync(stream.fileno())
-
-    def __delitem__(self, key) -> None:
-        raise TypeError("evaluations are never deleted")
-
-    def __iter__(self):
-        return iter(self.entries)
-
-    def __len__(self) -> int:
-        return len(self.entries)
 
 
 def sizing_problem(data: dict, source: str, spec: dict, settings: dict, deformed: bool,

@@ -5,6 +5,8 @@ Layout of an output folder::
     manifest.json        study name, hashes of the study and of the model, tdesign version
     study.yaml           copy of the study file as run
     cases/<key>.json     one finished case: inputs, outputs, timing, status, key
+    cases/<key>.evaluations.jsonl   the evaluations of a long case (sizing, calibration) so
+                         far, replayed when the interrupted case runs again
 
 A case file appears complete or not at all (written to a temporary file, flushed, then renamed),
 so a study killed at any moment loses at most the cases in flight.  Re-running the same study
@@ -17,6 +19,7 @@ import json
 import os
 import shutil
 import tempfile
+from collections.abc import MutableMapping
 from pathlib import Path
 
 from .. import __version__
@@ -89,3 +92,41 @@ def _atomic_write(path: Path, text: str) -> None:
         if os.path.exists(temporary):
             os.unlink(temporary)
         raise
+
+
+class EvaluationLog(MutableMapping):
+    """Evaluations by key, kept in memory and appended to a JSON-lines file as they come.
+
+    A line cut short by an interruption is ignored on reading; everything before it is kept.
+    """
+
+    def __init__(self, path: str | Path | None) -> None:
+        self.path = None if path is None else Path(path)
+        self.entries: dict = {}
+        if self.path is not None and self.path.exists():
+            for line in self.path.read_text().splitlines():
+                try:
+                    entry = json.loads(line)
+                except json.JSONDecodeError:
+                    continue
+                self.entries[entry["key"]] = entry["evaluation"]
+
+    def __getitem__(self, key):
+        return self.entries[key]
+
+    def __setitem__(self, key, value) -> None:
+        self.entries[key] = value
+        if self.path is not None:
+            with self.path.open("a") as stream:
+                stream.write(json.dumps({"key": key, "evaluation": value}) + "\n")
+                stream.flush()
+                os.fsync(stream.fileno())
+
+    def __delitem__(self, key) -> None:
+        raise TypeError("evaluations are never deleted")
+
+    def __iter__(self):
+        return iter(self.entries)
+
+    def __len__(self) -> int:
+        return len(self.entries)
