@@ -50,8 +50,13 @@ def coarse_copy(study_path: Path, directory: Path) -> Path:
     for key in ("alpha_deg", "phi_st_deg", "speed_mps"):
         if isinstance(analysis.get(key), list):
             analysis[key] = analysis[key][-2:]
-    for parameter in analysis.get("parameters", []):
-        parameter["values"] = parameter.get("values", [])[-2:] or None
+    if analysis.get("kind") == "sweep":
+        for parameter in analysis.get("parameters", []):
+            parameter["values"] = parameter.get("values", [])[-2:] or None
+    if analysis.get("kind") == "calibration":     # a token search and polish
+        analysis.update(max_evaluations=2, n_modes=12)
+        if analysis.get("global_search"):
+            analysis["global_search"].update(generations=1, population=1)
     if analysis.get("kind") == "sizing":      # one quick driver, the variables as written
         analysis.update(drivers=analysis["drivers"][:1], deformed_drivers=[],
                         max_iterations=8, basis_updates=1, n_speeds=12)
@@ -358,6 +363,9 @@ def test_a_scale_parameter_keeps_the_distribution_and_the_global_search_finds_it
     assert factors == pytest.approx(factors[0], rel=1e-9) and factors[0] > 1.2
     record = next(json.loads(p.read_text()) for p in (out / "cases").glob("*.json"))
     assert record["outputs"]["searched"]["fin_masses"] == pytest.approx(factors[0], rel=1e-9)
+    report = (out / "report.md").read_text()
+    assert "1 of 1 frequencies within 5 %" in report and "fin_masses" in report
+    assert (out / "figures" / "calibration.png").stat().st_size > 5000
     # interrupted at its last evaluation: the re-run replays every evaluation from the log
     log = next((out / "cases").glob("*.evaluations.jsonl"))
     lines = log.read_text().count("\n")
@@ -436,6 +444,7 @@ def test_the_static_target_sets_the_overall_scale_that_frequencies_cannot_see(tm
     tips = json.loads(capsys.readouterr().out)["tip_displacements"]
     assert [t["dy_m"] for t in tips if t["surface"] == "stabilizer_right"][0] == \
         pytest.approx(0.08, rel=2e-3)
+    assert "static tip displacement 80.0 mm against 80.0 mm" in (out / "report.md").read_text()
     # leaving out the stabilizer's masses makes it no overall scale
     study["analysis"]["parameters"][1]["scale"] = overall_scale(("fin", "rudder", "elevator"))
     path.write_text(yaml.safe_dump(study, sort_keys=False))

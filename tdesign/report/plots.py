@@ -185,6 +185,35 @@ def sizing_history_figure(history: pd.DataFrame) -> Figure:
     return figure
 
 
+def calibration_figure(frequencies: pd.DataFrame, history: pd.DataFrame) -> Figure:
+    """Calibrated against target frequency per target (the 5 % band shaded), and the rms
+    log error of every evaluation (search, then polish).
+
+    ``frequencies``: ``target_hz``, ``computed_hz``, ``symmetry``; ``history``:
+    ``evaluation``, ``rms_log_error``.
+    """
+    figure, (match_axes, history_axes) = plt.subplots(1, 2, figsize=(10, 4),
+                                                      layout="constrained")
+    top = 1.15 * float(max(frequencies.target_hz.max(), frequencies.computed_hz.max()))
+    line = [0.0, top]
+    match_axes.fill_between(line, [0.0, 0.95 * top], [0.0, 1.05 * top], alpha=0.2,
+                            label="within 5 %")
+    match_axes.plot(line, line, color="k", lw=0.8)
+    for symmetry, group in frequencies.groupby("symmetry"):
+        match_axes.plot(group.target_hz, group.computed_hz, "o", label=symmetry)
+    match_axes.set(xlabel="published frequency [Hz]", ylabel="model frequency [Hz]",
+                   title="frequencies", xlim=(0, top), ylim=(0, top))
+    match_axes.legend(fontsize=8)
+    history_axes.semilogy(history.evaluation, history.rms_log_error, ".", ms=2)
+    history_axes.semilogy(history.evaluation, history.rms_log_error.cummin(), lw=1.5,
+                          label="best so far")
+    history_axes.set(xlabel="evaluation", ylabel="rms log error", title="convergence")
+    history_axes.legend(fontsize=8)
+    for axes in (match_axes, history_axes):
+        axes.grid(True, alpha=0.3)
+    return figure
+
+
 def sizing_boundary_figure(constraints: pd.DataFrame) -> Figure:
     """Critical speed over the envelope: baseline against each run's optimum, the requirement.
 

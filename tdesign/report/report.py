@@ -14,7 +14,8 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from .plots import (envelope_figures, mass_breakdown_figure, pareto_boundary_figure,
+from .plots import (calibration_figure, envelope_figures, mass_breakdown_figure,
+                    pareto_boundary_figure,
                     pareto_front_figure, pareto_trends_figure, polar_figure,
                     sizing_boundary_figure, sizing_history_figure, static_figure, sweep_figure,
                     vg_figure)
@@ -292,8 +293,25 @@ def write_report(out_dir: str | Path, formats: tuple[str, ...] = ("html", "markd
             summary.to_csv(out / "envelope_summary.csv", index=False)
         lines_summary += _reference_lines(study.get("outputs", {}).get("reference"), flutter)
     if kind == "calibration" and (out / "calibration_frequencies.csv").exists():
-        extra_tables.append(("Calibrated frequencies",
-                             pd.read_csv(out / "calibration_frequencies.csv")))
+        frequencies = pd.read_csv(out / "calibration_frequencies.csv")
+        extra_tables.append(("Calibrated frequencies", frequencies))
+        if (out / "calibration_history.csv").exists():
+            save(calibration_figure(frequencies, pd.read_csv(out / "calibration_history.csv")),
+                 "calibration", "Calibrated against published frequencies; convergence")
+        if (out / "calibration_parameters.csv").exists():
+            extra_tables.append(("Calibrated parameters (values; factors for `scale` groups)",
+                                 pd.read_csv(out / "calibration_parameters.csv")))
+        within = (frequencies.error_pct.abs() <= 5.0).sum()
+        lines_summary.append(f"{within} of {len(frequencies)} frequencies within 5 % of the "
+                             f"published values (worst {frequencies.error_pct.abs().max():.2f} "
+                             "%); descriptions matched: "
+                             f"{(frequencies.computed_description == frequencies.description).sum()}"
+                             f" of {len(frequencies)}")
+        if (out / "calibration_static.csv").exists():
+            static = pd.read_csv(out / "calibration_static.csv").iloc[0]
+            lines_summary.append(f"static tip displacement {1000 * static.computed_m:.1f} mm "
+                                 f"against {1000 * static.target_m:.1f} mm "
+                                 f"({static.error_pct:+.1f} %)")
     lines_summary += sizing_lines
     extra_tables += sizing_tables
     if kind == "modes" and (out / "modes.csv").exists():

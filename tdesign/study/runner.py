@@ -210,16 +210,27 @@ def write_calibrated_model(study: LoadedStudy, out: Path, record: dict) -> Path:
 
     from .overrides import apply_overrides
 
-    values = record.get("outputs", {}).get("parameters", {})
+    values = (record.get("outputs") or {}).get("parameters", {})
     data = apply_overrides(study.model_data, values)
     header = (f"# {study.model.spec.name}, calibrated by study {study.spec.name} (tdesign "
               f"{__version__}): {record['message']}\n# calibrated fields: "
               + ", ".join(f"{k} = {v:.6g}" for k, v in values.items()) + "\n")
     path = out / "calibrated_model.yaml"
     path.write_text(header + yaml.safe_dump(data, sort_keys=False))
-    frequencies = record.get("outputs", {}).get("frequencies")
-    if frequencies:
-        pd.DataFrame(frequencies).to_csv(out / "calibration_frequencies.csv", index=False)
+    outputs = record.get("outputs") or {}
+    if outputs.get("frequencies"):
+        pd.DataFrame(outputs["frequencies"]).to_csv(out / "calibration_frequencies.csv",
+                                                    index=False)
+    if outputs.get("searched"):
+        pd.DataFrame({"parameter": list(outputs["searched"]),
+                      "value": list(outputs["searched"].values())}).to_csv(
+            out / "calibration_parameters.csv", index=False)
+    if outputs.get("history"):
+        pd.DataFrame({"evaluation": range(1, len(outputs["history"]) + 1),
+                      "rms_log_error": outputs["history"]}).to_csv(
+            out / "calibration_history.csv", index=False)
+    if outputs.get("static"):
+        pd.DataFrame([outputs["static"]]).to_csv(out / "calibration_static.csv", index=False)
     return path
 
 
