@@ -62,6 +62,26 @@ def match_modes(modes, targets: list[dict]) -> list[tuple[dict, float | None, st
 
 
 
+def matched_modes(data: dict, source: str, targets: list[dict], n_modes: int):
+    """(target, frequency, description, mismatch) per target on model ``data``: targets
+    measured on another configuration (a free hinge, Table 3) are matched on the spectrum of
+    that configuration, one modal analysis per configuration."""
+    from ..structure.assembly import assemble
+    from ..structure.modes import modal_analysis
+    from .model_file import model_from_data
+    from .overrides import apply_overrides
+
+    found = {}
+    keys = [json.dumps(t.get("configuration") or {}, sort_keys=True) for t in targets]
+    for key in dict.fromkeys(keys):
+        changed = apply_overrides(data, json.loads(key))
+        structure = model_from_data(changed, source).structure
+        group = [t for t, k in zip(targets, keys) if k == key]
+        found.update({id(t): pair for t, pair in zip(group, match_modes(
+            modal_analysis(assemble(structure), n_modes), group))})
+    return [found[id(t)] for t in targets]
+
+
 def _changes(data: dict, parameters: list[dict], log_values: np.ndarray) -> dict[str, float]:
     """{concrete path: value} of the searched numbers ``log_values``: the ``path`` parameters
     set their fields, then each ``scale`` multiplies what its fields hold by then (the
@@ -135,13 +155,6 @@ def calibrate(data: dict, source: str, spec: dict, settings: dict,
     static = spec.get("static")
     history: list[float] = []
 
-    # Targets measured on another configuration (a free hinge, Table 3) are matched on the
-    # spectrum of that configuration, one modal analysis per configuration.
-    configurations: dict[str, dict] = {}
-    for target in spec["frequencies"]:
-        configurations.setdefault(json.dumps(target.get("configuration") or {}, sort_keys=True),
-                                  target.get("configuration") or {})
-
     fit_by = static.get("fit_by") if static else None
     overall = next((i for i, p in enumerate(parameters) if fit_by and p.get("name") == fit_by),
                    None)
@@ -158,22 +171,14 @@ def calibrate(data: dict, source: str, spec: dict, settings: dict,
     def evaluate(log_values: np.ndarray, with_static: bool = True):
         values = _changes(data, parameters, log_values)
         changed = apply_overrides(data, values)
-        model = model_from_data(changed, source).aeroelastic()
-        found = {}
-        for key, configuration in configurations.items():
-            structure = (model_from_data(apply_overrides(changed, configuration), source)
-                         .aeroelastic().structure if configuration else model.structure)
-            group = [t for t in spec["frequencies"] if json.dumps(
-                t.get("configuration") or {}, sort_keys=True) == key]
-            found.update({id(t): pair for t, pair in zip(group, match_modes(
-                modal_analysis(assemble(structure), spec["n_modes"]), group))})
-        pairs = [found[id(t)] for t in spec["frequencies"]]
+        pairs = matched_modes(changed, source, spec["frequencies"], spec["n_modes"])
         # The frequency error and the content mismatch are separate residuals: added into
         # one, a low frequency could cancel a wrong mode shape.
         residual = [value for t, f, label, mismatch in pairs for value in (
             np.log(10.0) if f is None else np.log(f / t["frequency_hz"]), mismatch)]
         deflection = None
         if static and with_static:
+            model = model_from_data(changed, source).aeroelastic()
             at = model.with_setting(np.radians(static["phi_st_deg"]))
             structure_modes = modal_analysis(assemble(at.structure), settings["n_modes"])
             result = static_equilibrium(at, condition_from_degrees(
