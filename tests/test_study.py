@@ -384,6 +384,53 @@ def test_a_scale_parameter_keeps_the_distribution_and_the_global_search_finds_it
         assert "analysis.parameters[0]" in capsys.readouterr().err
 
 
+def test_the_guided_stage_moves_each_frequency_by_the_parameter_named_for_it(tmp_path,
+                                                                          capsys):
+    """Each target scales the parameter that mainly sets it: the fin bending the fin spar's
+    height (f ~ h^1.5 with the rigid masses fixed), the rudder rotation its actuator (f ~
+    k^0.5); without any least-squares step the stage alone lands within 1 %."""
+    from test_structure_file import SMALL
+    from tdesign.structure.modes import modal_analysis
+    from tdesign.study.model_file import load_model
+
+    model_path = tmp_path / "small.yaml"
+    model_path.write_text(SMALL)
+
+    def first(path):
+        modes = modal_analysis(load_model(path).structure, 6)
+        found: dict = {}
+        for f, label in zip(modes.frequencies_hz, modes.labels):
+            found.setdefault(label.description, float(f))
+        return found
+
+    base = first(model_path)
+    targets = [{"symmetry": "antisymmetric", "description": "bending of fin",
+                "frequency_hz": 1.3 * base["bending of fin"], "tuned_by": "height",
+                "tuned_power": 1.5},
+               {"symmetry": "any", "description": "rotation of rudder",
+                "frequency_hz": 0.8 * base["rotation of rudder"], "tuned_by": "actuator"}]
+    study = {"name": "calibrate_guided", "model": str(model_path), "analysis": {
+        "kind": "calibration", "n_modes": 6, "frequencies": targets, "max_evaluations": 1,
+        "guided_steps": 12, "guided_damping": 0.8,
+        "parameters": [{"name": "height", "path": "structure.units.fin.spar.height_m",
+                        "min": 0.005, "max": 0.03},
+                       {"name": "actuator", "path": "structure.hinges.rudder.attachments[1]."
+                                                    "actuator_stiffness_nmprad",
+                        "min": 1.0, "max": 100.0}]}}
+    path = tmp_path / "calibration.yaml"
+    path.write_text(yaml.safe_dump(study, sort_keys=False))
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out)]) == 0, capsys.readouterr().err
+    after = first(out / "calibrated_model.yaml")
+    assert after["bending of fin"] == pytest.approx(targets[0]["frequency_hz"], rel=0.01)
+    assert after["rotation of rudder"] == pytest.approx(targets[1]["frequency_hz"], rel=0.01)
+    assert after["bending of fin"] != pytest.approx(base["bending of fin"], rel=0.1)
+    targets[0]["tuned_by"] = "thickness"
+    path.write_text(yaml.safe_dump(study, sort_keys=False))
+    assert main(["validate", str(path)]) == 2
+    assert "frequencies[0].tuned_by: no parameter named 'thickness'" in capsys.readouterr().err
+
+
 def overall_scale(units=("fin", "rudder", "stabilizer", "elevator")) -> list[str]:
     """Every stiffness and mass of the reference model: the materials, the rigid sections,
     the balance masses and the actuator springs."""

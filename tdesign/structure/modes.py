@@ -126,7 +126,11 @@ def _labels(assembly: Assembly, shapes: np.ndarray, mirror: np.ndarray,
 
     Strain energy decides (the fin bends in fin bending even though the heavy stabilizer on
     top carries most of the kinetic energy): spar strain energy split by unit and by the local
-    DOF kind, actuator-spring energy booked as rotation of its control.  A mechanism has no
+    DOF kind, actuator-spring energy booked as rotation of its control.  A control hung at
+    several attachments bends with the surface it is hung on, so its spar's axial, in-plane
+    and bending energy count as its parent's (an elevator bending along with the stabilizer
+    is stabilizer bending, as a test engineer describes it); only its rotation about the hinge
+    and its twist between attachments are its own.  A mechanism has no
     strain energy and is labelled by its kinetic energy instead.  ``shapes``: (n_dof, n_modes).
     Also returns each description's share of every mode's energy, {description: (n_modes,)}.
     """
@@ -137,6 +141,7 @@ def _labels(assembly: Assembly, shapes: np.ndarray, mirror: np.ndarray,
     weights = np.where(is_mechanism, mass_shapes, assembly.stiffness_parts["spar"] @ shapes)
     actuator_energy = shapes * (assembly.stiffness_parts["actuators"] @ shapes)
     controls = set(assembly.model.control_names)
+    parents = {hinge.control: hinge.parent for hinge in assembly.model.hinges}
     names: list[tuple[str, str]] = []
     energies: list[np.ndarray] = []
     for unit in assembly.model.units:
@@ -156,8 +161,11 @@ def _labels(assembly: Assembly, shapes: np.ndarray, mirror: np.ndarray,
             by_motion["rotation"] = np.where(is_mechanism, by_motion["torsion"],
                                              actuator_energy[dofs].sum(0))
             by_motion["torsion"] = np.where(is_mechanism, 0.0, by_motion["torsion"])
-        family = _family(unit.name)
         for motion, value in by_motion.items():
+            if unit.name in controls and motion in ("axial", "in-plane", "bending"):
+                family = _family(parents[unit.name])
+            else:
+                family = _family(unit.name)
             if (family, motion) in names:
                 energies[names.index((family, motion))] = energies[
                     names.index((family, motion))] + value

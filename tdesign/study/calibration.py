@@ -127,6 +127,29 @@ def overall_scale_problem(data: dict, source: str, spec: dict) -> str | None:
     return None
 
 
+def _guided(spec: dict, parameters: list[dict], searched: list[int], bounds, start,
+            pairs_of) -> tuple[np.ndarray, int]:
+    """The guided stage: every target that names the parameter mainly setting it moves that
+    parameter (log) by ``-damping * log(f / f_target) / tuned_power`` per step -- one model
+    evaluation a step, where a least-squares step costs one per parameter.  Returns the best
+    design seen (worst log error plus worst content mismatch) and the evaluations used."""
+    position = {parameters[i].get("name"): k for k, i in enumerate(searched)}
+    z, best, best_score = np.array(start, dtype=float), np.array(start, dtype=float), np.inf
+    for _ in range(spec["guided_steps"]):
+        pairs = pairs_of(z)
+        errors = [np.log(10.0) if f is None else np.log(f / t["frequency_hz"])
+                  for t, f, _, _ in pairs]
+        score = float(np.max(np.abs(errors)) + max(m for *_, m in pairs))
+        if score < best_score:
+            best, best_score = z.copy(), score
+        for (target, *_), error in zip(pairs, errors):
+            if target.get("tuned_by") in position:
+                k = position[target["tuned_by"]]
+                z[k] -= spec["guided_damping"] * error / target.get("tuned_power", 0.5)
+        z = np.clip(z, bounds[0], bounds[1])
+    return best, spec["guided_steps"]
+
+
 def calibrate(data: dict, source: str, spec: dict, settings: dict,
               checkpoint: str | None = None) -> dict:
     """One calibration analysis ``spec`` (its JSON dump) on model ``data``.
@@ -208,6 +231,10 @@ def calibrate(data: dict, source: str, spec: dict, settings: dict,
     search = spec.get("global_search")
     bounds = (lower[searched], upper[searched])
     start_searched = start[searched]
+    if spec.get("guided_steps"):
+        start_searched, used = _guided(spec, parameters, searched, bounds, start_searched,
+                                       lambda z: evaluate(full(z), with_static=False)[2])
+        evaluations += used
     if search:
         found = differential_evolution(
             lambda z: float(np.sum(residuals(z) ** 2)), list(zip(*bounds)),

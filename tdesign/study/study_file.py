@@ -152,6 +152,10 @@ class FrequencyTargetSpec(Strict):
     configuration: dict[str, float] = Field(
         default_factory=dict, description="model changes (parameter paths) under which this "
         "target was measured, e.g. an actuator stiffness of 0 for the free-hinge spectrum")
+    tuned_by: str | None = Field(None, description="name of the calibration parameter that "
+                                 "mainly sets this frequency (for the guided stage)")
+    tuned_power: float = Field(0.5, description="d log f / d log(parameter) assumed by the "
+                               "guided stage: +0.5 for a stiffness, -0.5 for a mass or inertia")
 
 
 class StaticTargetSpec(Strict):
@@ -211,6 +215,12 @@ class CalibrationAnalysisSpec(Strict):
                                                    "k-th target with a description matches "
                                                    "the k-th such mode")
     static: StaticTargetSpec | None = Field(None, description="static tip-deflection target")
+    guided_steps: Annotated[int, Field(ge=0)] = Field(
+        0, description="steps of the guided stage before the polish: each frequency target "
+        "with a `tuned_by` parameter scales it by (target / computed)^(1 / tuned_power), "
+        "damped; the best design (worst error plus worst content mismatch) is kept")
+    guided_damping: Annotated[Number, Field(gt=0.0, le=1.0)] = Field(
+        0.6, description="fraction of the full step the guided stage takes")
     global_search: GlobalSearchSpec | None = Field(
         None, description="differential evolution over the bounds first (mode matching makes "
         "the residual jump where modes trade places, so a local search stalls)")
@@ -222,6 +232,13 @@ class CalibrationAnalysisSpec(Strict):
         for index, parameter in enumerate(self.parameters):
             if parameter.min >= parameter.max:
                 raise ValueError(f"parameters[{index}]: min must be below max")
+        names = {p.name for p in self.parameters if p.name}
+        for index, target in enumerate(self.frequencies):
+            if target.tuned_by is not None and target.tuned_by not in names:
+                raise ValueError(f"frequencies[{index}].tuned_by: no parameter named "
+                                 f"{target.tuned_by!r}")
+            if target.tuned_power == 0.0:
+                raise ValueError(f"frequencies[{index}].tuned_power must not be 0")
         fit_by = self.static.fit_by if self.static else None
         if fit_by is not None and not any(p.name == fit_by and p.scale
                                           for p in self.parameters):
