@@ -5,7 +5,9 @@
 # The searched numbers are factors on groups of fields of models/dsm_ttail_sections.yaml (the
 # representative model with explicit spar sections); each keeps its group's distribution.
 # Stage 1 (guided): each frequency moves the one parameter that mainly sets it (`tuned_by`);
-# stage 2: least squares on all of them, frequencies and mode content together.
+# stage 2: least squares on all of them, frequencies and mode content together.  The CG
+# offsets of stabilizer and elevator sections are searched too: they set how strongly bending,
+# torsion and elevator rotation couple.
 # Frequencies cannot see a factor on every stiffness and every mass together ("overall"), so
 # the static deflection sets that one afterwards.
 name: dsm_calibration
@@ -112,7 +114,7 @@ analysis:
   - name: stab_GJ
     scale:
     - structure.units.stabilizer.spar[*].GJ_Nm2
-    min: 0.5
+    min: 0.7
     max: 10.0
   - name: stab_inner_masses
     scale:
@@ -199,6 +201,16 @@ analysis:
     path: structure.hinges.elevator.attachments[2].actuator_stiffness_nmprad
     min: 1.0
     max: 80.0
+  - name: elevator_cg_offset
+    scale:
+    - structure.units.elevator.rigid_sections[*].cg_offset_m[0]
+    min: 0.1
+    max: 2.0
+  - name: stab_cg_offset
+    scale:
+    - structure.units.stabilizer.rigid_sections[*].cg_offset_m[0]
+    min: 0.1
+    max: 3.0
   - name: overall
     scale:
     - structure.units.fin.spar[*].EA_N
@@ -320,7 +332,7 @@ analysis:
     component: dy_m
     target_m: 0.216
     fit_by: overall
-  guided_steps: 25
-  guided_damping: 0.6
+  guided_steps: 40
+  guided_damping: 0.5
 settings:
   n_modes: 20
