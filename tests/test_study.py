@@ -431,6 +431,33 @@ def test_the_guided_stage_moves_each_frequency_by_the_parameter_named_for_it(tmp
     assert "frequencies[0].tuned_by: no parameter named 'thickness'" in capsys.readouterr().err
 
 
+def test_modes_the_published_spectrum_does_not_list_are_found_and_counted(tmp_path):
+    """`complete`: the targets list every mode of their symmetry up to the highest; a mode
+    no target took below it is reported and adds log(top / f) to the residual."""
+    from test_structure_file import SMALL
+    from tdesign.structure.modes import modal_analysis
+    from tdesign.study.calibration import matched_modes
+    from tdesign.study.model_file import load_model
+    from tdesign.study.yaml_io import YamlDocument
+
+    model_path = tmp_path / "small.yaml"
+    model_path.write_text(SMALL)
+    modes = modal_analysis(load_model(model_path).structure, 6)
+    antisymmetric = [float(f) for f, l in zip(modes.frequencies_hz, modes.labels)
+                     if l.symmetry == "antisymmetric"]
+    second_bending = [float(f) for f, l in zip(modes.frequencies_hz, modes.labels)
+                      if l.description == "bending of fin"][1]
+    target = {"symmetry": "antisymmetric", "description": "bending of fin",
+              "frequency_hz": second_bending}
+    extras: list = []
+    pairs = matched_modes(YamlDocument(model_path).data, str(model_path), [target], 6, extras)
+    assert pairs[0][1] == pytest.approx(second_bending, rel=1e-12)
+    below = [f for f in antisymmetric if f < second_bending]
+    assert len(below) == 2                      # first bending and torsion of the fin
+    assert extras == [("symmetric", 0.0, []), ("antisymmetric", second_bending,
+                                                pytest.approx(below, rel=1e-12))]
+
+
 def overall_scale(units=("fin", "rudder", "stabilizer", "elevator")) -> list[str]:
     """Every stiffness and mass of the reference model: the materials, the rigid sections,
     the balance masses and the actuator springs."""

@@ -307,6 +307,12 @@ def write_report(out_dir: str | Path, formats: tuple[str, ...] = ("html", "markd
                              "%); descriptions matched: "
                              f"{(frequencies.computed_description == frequencies.description).sum()}"
                              f" of {len(frequencies)}")
+        if (out / "calibration_unlisted.csv").exists():
+            unlisted = pd.read_csv(out / "calibration_unlisted.csv")
+            lines_summary.append(
+                f"{len(unlisted)} modes below the highest target of their symmetry that the "
+                "published spectrum does not list" + ("" if unlisted.empty else ": " + ", ".join(
+                    f"{r.frequency_hz:.2f} Hz {r.symmetry}" for r in unlisted.itertuples())))
         if (out / "calibration_static.csv").exists():
             static = pd.read_csv(out / "calibration_static.csv").iloc[0]
             lines_summary.append(f"static tip displacement {1000 * static.computed_m:.1f} mm "

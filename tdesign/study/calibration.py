@@ -62,10 +62,15 @@ def match_modes(modes, targets: list[dict]) -> list[tuple[dict, float | None, st
 
 
 
-def matched_modes(data: dict, source: str, targets: list[dict], n_modes: int):
+def matched_modes(data: dict, source: str, targets: list[dict], n_modes: int,
+                  extras: list | None = None):
     """(target, frequency, description, mismatch) per target on model ``data``: targets
     measured on another configuration (a free hinge, Table 3) are matched on the spectrum of
-    that configuration, one modal analysis per configuration."""
+    that configuration, one modal analysis per configuration.
+
+    ``extras``, if given, receives (symmetry, highest target, [frequencies]) of the modes of
+    the model itself (no configuration) that no target took and that lie below the highest
+    target of their symmetry."""
     from ..structure.assembly import assemble
     from ..structure.modes import modal_analysis
     from .model_file import model_from_data
@@ -77,8 +82,17 @@ def matched_modes(data: dict, source: str, targets: list[dict], n_modes: int):
         changed = apply_overrides(data, json.loads(key))
         structure = model_from_data(changed, source).structure
         group = [t for t, k in zip(targets, keys) if k == key]
-        found.update({id(t): pair for t, pair in zip(group, match_modes(
-            modal_analysis(assemble(structure), n_modes), group))})
+        modes = modal_analysis(assemble(structure), n_modes)
+        pairs = match_modes(modes, group)
+        found.update({id(t): pair for t, pair in zip(group, pairs)})
+        if extras is not None and key == "{}":
+            taken = {f for _, f, _, _ in pairs if f is not None}
+            for symmetry in ("symmetric", "antisymmetric"):
+                top = max((t["frequency_hz"] for t in group
+                           if t["symmetry"] == symmetry), default=0.0)
+                extras.append((symmetry, top, [
+                    float(f) for f, label in zip(modes.frequencies_hz, modes.labels)
+                    if label.symmetry == symmetry and 0.0 < f < top and float(f) not in taken]))
     return [found[id(t)] for t in targets]
 
 
@@ -194,11 +208,17 @@ def calibrate(data: dict, source: str, spec: dict, settings: dict,
     def evaluate(log_values: np.ndarray, with_static: bool = True):
         values = _changes(data, parameters, log_values)
         changed = apply_overrides(data, values)
-        pairs = matched_modes(changed, source, spec["frequencies"], spec["n_modes"])
+        extras: list = []
+        pairs = matched_modes(changed, source, spec["frequencies"], spec["n_modes"], extras)
         # The frequency error and the content mismatch are separate residuals: added into
         # one, a low frequency could cancel a wrong mode shape.
         residual = [value for t, f, label, mismatch in pairs for value in (
             np.log(10.0) if f is None else np.log(f / t["frequency_hz"]), mismatch)]
+        if spec.get("complete"):
+            # a mode the published spectrum does not have, below its highest frequency,
+            # counts by how far it would have to rise to leave the listed range
+            residual += [float(sum(np.log(top / f) for f in found))
+                         for _, top, found in extras]
         deflection = None
         if static and with_static:
             model = model_from_data(changed, source).aeroelastic()
@@ -211,7 +231,7 @@ def calibrate(data: dict, source: str, spec: dict, settings: dict,
             deflection = float(tips.loc[static["surface"], static["component"]])
             ratio = max(deflection / static["target_m"], 1e-6) if result.converged else 1e-6
             residual.append(static["weight"] * np.log(ratio))
-        return np.array(residual), values, pairs, deflection
+        return np.array(residual), values, pairs, deflection, extras
 
     log = EvaluationLog(checkpoint)
 
@@ -257,7 +277,7 @@ def calibrate(data: dict, source: str, spec: dict, settings: dict,
             if abs(ratio - 1.0) <= 1e-3:
                 break
     final = full(solution.x, scale)
-    residual, values, pairs, deflection = evaluate(final)
+    residual, values, pairs, deflection, extras = evaluate(final)
     table = [{"symmetry": t["symmetry"], "description": t["description"],
               "target_hz": t["frequency_hz"], "computed_hz": f, "computed_description": label,
               "error_pct": None if f is None else 100 * (f / t["frequency_hz"] - 1)}
@@ -269,6 +289,8 @@ def calibrate(data: dict, source: str, spec: dict, settings: dict,
     outputs = {"parameters": values,
                "searched": {_label(p): float(v) for p, v in zip(parameters, np.exp(final))},
                "frequencies": table, "worst_error_pct": worst,
+               "unlisted_modes": [{"symmetry": symmetry, "frequency_hz": f}
+                                  for symmetry, _, found in extras for f in found],
                "unmatched": unmatched, "evaluations": evaluations,
                "rms_log_error": float(np.sqrt(np.mean(residual**2))), "history": history,
                "optimizer_message": solution.message}

@@ -231,6 +231,8 @@ def write_calibrated_model(study: LoadedStudy, out: Path, record: dict) -> Path:
             out / "calibration_history.csv", index=False)
     if outputs.get("static"):
         pd.DataFrame([outputs["static"]]).to_csv(out / "calibration_static.csv", index=False)
+    pd.DataFrame(outputs.get("unlisted_modes") or [], columns=["symmetry", "frequency_hz"]
+                 ).to_csv(out / "calibration_unlisted.csv", index=False)
     return path
 
 

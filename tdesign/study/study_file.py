@@ -215,6 +215,9 @@ class CalibrationAnalysisSpec(Strict):
                                                    "k-th target with a description matches "
                                                    "the k-th such mode")
     static: StaticTargetSpec | None = Field(None, description="static tip-deflection target")
+    complete: bool = Field(False, description="the targets list every mode of their "
+                           "symmetry up to the highest of them (as a modal test would): any "
+                           "other mode below it adds log(top / f) to a residual per symmetry")
     guided_steps: Annotated[int, Field(ge=0)] = Field(
         0, description="steps of the guided stage before the polish: each frequency target "
         "with a `tuned_by` parameter scales it by (target / computed)^(1 / tuned_power), "
