@@ -172,8 +172,6 @@ def calibrate(data: dict, source: str, spec: dict, settings: dict,
     searches are deterministic) takes them from it instead of recomputing."""
     import hashlib
 
-    from .store import EvaluationLog
-
     from scipy.optimize import differential_evolution, least_squares
 
     from ..aeroelastic.analysis import condition_from_degrees
@@ -182,6 +180,7 @@ def calibrate(data: dict, source: str, spec: dict, settings: dict,
     from ..structure.modes import modal_analysis
     from .model_file import model_from_data
     from .overrides import apply_overrides, read_value
+    from .store import EvaluationLog
 
     parameters = spec["parameters"]
     start = np.array([np.log(float(read_value(data, p["path"]))) if p.get("path") else 0.0
@@ -260,7 +259,8 @@ def calibrate(data: dict, source: str, spec: dict, settings: dict,
             lambda z: float(np.sum(residuals(z) ** 2)), list(zip(*bounds)),
             x0=start_searched, maxiter=search["generations"], popsize=search["population"],
             seed=search["seed"], polish=False, updating="deferred", tol=1e-10)
-        start_searched, evaluations = found.x, int(found.nfev)
+        start_searched = found.x
+        evaluations += int(found.nfev)
     solution = least_squares(residuals, start_searched, bounds=bounds, x_scale=1.0,
                              max_nfev=spec["max_evaluations"], diff_step=1e-4)
     evaluations += int(solution.nfev)
