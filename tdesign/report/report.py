@@ -181,6 +181,37 @@ def _pareto_section(out: Path, save) -> tuple[list[str], list[tuple[str, pd.Data
     return lines, tables
 
 
+def _calibration_section(out: Path, save
+                         ) -> tuple[list[str], list[tuple[str, pd.DataFrame]]]:
+    """Figure, summary lines and tables of a calibration study (from its CSV tables)."""
+    lines: list[str] = []
+    tables: list[tuple[str, pd.DataFrame]] = []
+    frequencies = pd.read_csv(out / "calibration_frequencies.csv")
+    tables.append(("Calibrated frequencies", frequencies))
+    if (out / "calibration_history.csv").exists():
+        save(calibration_figure(frequencies, pd.read_csv(out / "calibration_history.csv")),
+             "calibration", "Calibrated against published frequencies; convergence")
+    if (out / "calibration_parameters.csv").exists():
+        tables.append(("Calibrated parameters (values; factors for `scale` groups)",
+                       pd.read_csv(out / "calibration_parameters.csv")))
+    within = (frequencies.error_pct.abs() <= 5.0).sum()
+    matched = (frequencies.computed_description == frequencies.description).sum()
+    lines.append(f"{within} of {len(frequencies)} frequencies within 5 % of the published "
+                 f"values (worst {frequencies.error_pct.abs().max():.2f} %); descriptions "
+                 f"matched: {matched} of {len(frequencies)}")
+    if (out / "calibration_unlisted.csv").exists():
+        unlisted = pd.read_csv(out / "calibration_unlisted.csv")
+        lines.append(
+            f"{len(unlisted)} modes below the highest target of their symmetry that the "
+            "published spectrum does not list" + ("" if unlisted.empty else ": " + ", ".join(
+                f"{r.frequency_hz:.2f} Hz {r.symmetry}" for r in unlisted.itertuples())))
+    if (out / "calibration_static.csv").exists():
+        static = pd.read_csv(out / "calibration_static.csv").iloc[0]
+        lines.append(f"static tip displacement {1000 * static.computed_m:.1f} mm against "
+                     f"{1000 * static.target_m:.1f} mm ({static.error_pct:+.1f} %)")
+    return lines, tables
+
+
 def _deformed_comparison(runs: pd.DataFrame, constraints: pd.DataFrame) -> list[str]:
     """How the deformed-geometry optimum differs from the initial-geometry one."""
     lines = []
@@ -293,31 +324,9 @@ def write_report(out_dir: str | Path, formats: tuple[str, ...] = ("html", "markd
             summary.to_csv(out / "envelope_summary.csv", index=False)
         lines_summary += _reference_lines(study.get("outputs", {}).get("reference"), flutter)
     if kind == "calibration" and (out / "calibration_frequencies.csv").exists():
-        frequencies = pd.read_csv(out / "calibration_frequencies.csv")
-        extra_tables.append(("Calibrated frequencies", frequencies))
-        if (out / "calibration_history.csv").exists():
-            save(calibration_figure(frequencies, pd.read_csv(out / "calibration_history.csv")),
-                 "calibration", "Calibrated against published frequencies; convergence")
-        if (out / "calibration_parameters.csv").exists():
-            extra_tables.append(("Calibrated parameters (values; factors for `scale` groups)",
-                                 pd.read_csv(out / "calibration_parameters.csv")))
-        within = (frequencies.error_pct.abs() <= 5.0).sum()
-        lines_summary.append(f"{within} of {len(frequencies)} frequencies within 5 % of the "
-                             f"published values (worst {frequencies.error_pct.abs().max():.2f} "
-                             "%); descriptions matched: "
-                             f"{(frequencies.computed_description == frequencies.description).sum()}"
-                             f" of {len(frequencies)}")
-        if (out / "calibration_unlisted.csv").exists():
-            unlisted = pd.read_csv(out / "calibration_unlisted.csv")
-            lines_summary.append(
-                f"{len(unlisted)} modes below the highest target of their symmetry that the "
-                "published spectrum does not list" + ("" if unlisted.empty else ": " + ", ".join(
-                    f"{r.frequency_hz:.2f} Hz {r.symmetry}" for r in unlisted.itertuples())))
-        if (out / "calibration_static.csv").exists():
-            static = pd.read_csv(out / "calibration_static.csv").iloc[0]
-            lines_summary.append(f"static tip displacement {1000 * static.computed_m:.1f} mm "
-                                 f"against {1000 * static.target_m:.1f} mm "
-                                 f"({static.error_pct:+.1f} %)")
+        calibration_lines, calibration_tables = _calibration_section(out, save)
+        lines_summary += calibration_lines
+        extra_tables += calibration_tables
     lines_summary += sizing_lines
     extra_tables += sizing_tables
     if kind == "modes" and (out / "modes.csv").exists():

@@ -192,10 +192,6 @@ class CalibrationParameterSpec(Strict):
             raise ValueError("a scale factor starts at 1: min <= 1 <= max")
         return self
 
-    @property
-    def label(self) -> str:
-        return self.name or self.path or f"scale of {self.scale[0]}"
-
 
 class GlobalSearchSpec(Strict):
     """A differential-evolution stage before the least-squares polish."""
