@@ -247,3 +247,41 @@ def test_elastic_root_springs_bracket_the_clamped_root():
     soft = StructuralModel((unit,), root=Root("beam", 0, (1e8, 1e8, 1e8, 10.0, 10.0, 10.0)))
     np.testing.assert_allclose(modal_analysis(stiff, 2).frequencies_hz, clamped, rtol=1e-3)
     assert np.all(modal_analysis(soft, 2).frequencies_hz < 0.9 * clamped)
+
+
+def _parallel_spars(slides: bool, distance: float = 0.15, elements: int = 8):
+    """A cantilever with a control spar hung beside it at every node; in-plane tip load."""
+    parent_section = BeamSection(1e8, 400.0, 60.0, 50.0, 0.5, 1e-5)
+    control_section = BeamSection(1e7, 40.0, 150.0, 5.0, 0.1, 1e-6)
+    parent = Unit("stabilizer", (0, 0, 0), (0, 0, 1.2), (-1, 0, 0), elements, parent_section)
+    control = Unit("elevator", (-distance, 0, 0), (-distance, 0, 1.2), (-1, 0, 0), elements,
+                   control_section)
+    # the middle fitting holds the control along the hinge line; the others float
+    attachments = tuple(Attachment(n, n, 20.0 if n == elements // 2 else 0.0,
+                                   slides and n != elements // 2)
+                        for n in range(elements + 1))
+    model = StructuralModel((parent, control), (), (Hinge("elevator", "stabilizer",
+                                                          attachments),), Root("stabilizer", 0))
+    assembly = assemble(model)
+    load = np.zeros(assembly.stiffness.shape[0])
+    load[6 * assembly.node("stabilizer", elements)] = 1.0          # 1 N chordwise at the tip
+    motion = assembly.transformation @ np.linalg.solve(assembly.reduced(assembly.stiffness),
+                                                       assembly.transformation.T @ load)
+    return motion[6 * assembly.node("stabilizer", elements)], parent_section, control_section
+
+
+def test_sliding_hinge_fittings_add_the_spars_in_plane_stiffness_and_nothing_more():
+    # floating fittings: both spars share deflection and slope at every node, so the pair
+    # bends in plane like one beam of EI_chord = sum (a cubic element is exact for a tip load)
+    deflection, parent, control = _parallel_spars(slides=True)
+    exact = 1.2**3 / (3.0 * (parent.EI_chord + control.EI_chord))
+    assert abs(deflection) == pytest.approx(exact, rel=1e-6)
+    # fixed fittings make a frame: the spars' axial stiffness times distance squared adds
+    framed, _, _ = _parallel_spars(slides=False)
+    assert abs(framed) < 0.2 * exact
+
+
+def test_a_hinge_whose_every_fitting_slides_is_refused():
+    with pytest.raises(StructureError) as error:
+        Hinge("elevator", "stabilizer", (Attachment(0, 0, 0.0, True), Attachment(1, 1, 0.0, True)))
+    assert error.value.field == "attachments"

@@ -2,7 +2,8 @@
 
 Global DOFs: six per spar node ``[ux, uy, uz, rx, ry, rz]`` (body axes), nodes numbered unit by
 unit.  Reduced DOFs ``q``: six per node that is neither slaved nor clamped, plus one hinge
-rotation per hinge attachment.  ``K_r = T^T K T`` and ``M_r = T^T M T``.
+rotation per hinge attachment, and one slide along the hinge line per sliding attachment.
+``K_r = T^T K T`` and ``M_r = T^T M T``.
 """
 
 from __future__ import annotations
@@ -185,7 +186,7 @@ def _transformation(model: StructuralModel, positions: np.ndarray, global_node, 
         for attachment in hinge.attachments:
             slave = global_node(hinge.control, attachment.node)
             _claim(masters, slave, ("hinge", global_node(hinge.parent, attachment.parent_node),
-                                    axis, (hinge.control, attachment.node)),
+                                    axis, (hinge.control, attachment.node), attachment.slides),
                    f"hinge attachment of {hinge.control} node {attachment.node}")
     clamped = set()
     if model.root is not None and model.root.springs is None:
@@ -196,6 +197,7 @@ def _transformation(model: StructuralModel, positions: np.ndarray, global_node, 
 
     columns: dict[int, int] = {}
     hinge_columns: dict = {}
+    slide_columns: dict = {}
     count = 0
     for node in range(n_nodes):
         if node not in masters and node not in clamped:
@@ -205,6 +207,9 @@ def _transformation(model: StructuralModel, positions: np.ndarray, global_node, 
         if relation[0] == "hinge":
             hinge_columns[relation[3]] = count
             count += 1
+            if relation[4]:
+                slide_columns[relation[3]] = count
+                count += 1
 
     rows: dict[int, np.ndarray] = {}
 
@@ -220,6 +225,7 @@ def _transformation(model: StructuralModel, positions: np.ndarray, global_node, 
             result[:, columns[node]:columns[node] + 6] = np.eye(6)
         else:
             kind, parent, axis, *key = masters[node]
+            key = key[:1]
             offset = positions[node] - positions[parent]
             link = np.eye(6)
             link[:3, 3:] = -skew(offset)
@@ -228,6 +234,8 @@ def _transformation(model: StructuralModel, positions: np.ndarray, global_node, 
             result = link @ node_rows(parent, trail + (node,))
             if kind == "hinge":
                 result[3:, hinge_columns[key[0]]] += axis
+                if key[0] in slide_columns:
+                    result[:3, slide_columns[key[0]]] += axis
         rows[node] = result
         return result
 

@@ -153,11 +153,18 @@ class Unit:
 
 @dataclass(frozen=True)
 class Attachment:
-    """One hinge attachment point: control node ``node`` tied to ``parent_node``."""
+    """One hinge attachment point: control node ``node`` tied to ``parent_node``.
+
+    ``slides``: the fitting lets the control slide along its hinge line (a floating hinge).
+    Control surfaces are hung that way so that only one fitting carries spanwise load: with
+    every fitting fixed, the control spar and the parent spar form a frame whose in-plane
+    bending stiffness is the spars' axial stiffness times their distance squared, far above
+    either spar's own."""
 
     node: int
     parent_node: int
     actuator_stiffness: float = 0.0
+    slides: bool = False
 
     def __post_init__(self) -> None:
         _nonnegative(self.actuator_stiffness, "actuator_stiffness_nmprad")
@@ -175,6 +182,9 @@ class Hinge:
         object.__setattr__(self, "attachments", tuple(self.attachments))
         if not self.attachments:
             raise StructureError("a hinge needs at least one attachment", field="attachments")
+        if all(attachment.slides for attachment in self.attachments):
+            raise StructureError(f"every attachment of {self.control} slides: one must hold "
+                                 "it along the hinge line", field="attachments")
 
 
 @dataclass(frozen=True)

@@ -95,6 +95,8 @@ class AttachmentSpec(Strict):
     parent_node: Index = Field(description="node of the parent unit it hangs on")
     actuator_stiffness_nmprad: NonNegativeNumber = Field(
         0.0, description="rotational actuator spring about the hinge (N m/rad); 0 = none")
+    slides: bool = Field(False, description="the fitting lets the control slide along the "
+                         "hinge line (a floating hinge); one attachment must not")
 
 
 class HingeSpec(Strict):
@@ -224,7 +226,8 @@ def build_structure(spec: StructureSpec, mirrored_surfaces: set[str] = frozenset
                                                           f"joints[{index}].parent"),
                                 joint.parent_node))
     for index, hinge in enumerate(spec.hinges):
-        attachments = tuple(Attachment(a.node, a.parent_node, a.actuator_stiffness_nmprad)
+        attachments = tuple(Attachment(a.node, a.parent_node, a.actuator_stiffness_nmprad,
+                                       a.slides)
                             for a in hinge.attachments)
         for control in expand(hinge.control, f"hinges[{index}].control"):
             hinges.append(Hinge(control, partner(hinge.parent, control,
