@@ -35,7 +35,7 @@ analysis:
     scale:
     - structure.units.fin.spar[*].EI_chord_Nm2
     min: 0.1
-    max: 10.0
+    max: 40.0
   - name: fin_GJ
     scale:
     - structure.units.fin.spar[*].GJ_Nm2
@@ -96,7 +96,7 @@ analysis:
     - structure.units.stabilizer.spar[2].EI_flap_Nm2
     - structure.units.stabilizer.spar[3].EI_flap_Nm2
     - structure.units.stabilizer.spar[4].EI_flap_Nm2
-    min: 0.1
+    min: 0.02
     max: 10.0
   - name: stab_EI_chord_root
     scale:
@@ -199,8 +199,8 @@ analysis:
     max: 10.0
   - name: elevator_actuator
     path: structure.hinges.elevator.attachments[2].actuator_stiffness_nmprad
-    min: 1.0
-    max: 80.0
+    min: 0.1
+    max: 40.0
   - name: elevator_cg_offset
     scale:
     - structure.units.elevator.rigid_sections[*].cg_offset_m[0]
@@ -231,9 +231,12 @@ analysis:
     - structure.units.elevator.spar[*].GJ_Nm2
     - structure.units.elevator.spar[*].mass_per_length_kgpm
     - structure.units.elevator.spar[*].polar_inertia_per_length_kgm
-    - structure.materials.aluminium.youngs_modulus_pa
-    - structure.materials.aluminium.shear_modulus_pa
-    - structure.materials.aluminium.density_kgpm3
+    - structure.units.rudder.spar.EA_N
+    - structure.units.rudder.spar.EI_flap_Nm2
+    - structure.units.rudder.spar.EI_chord_Nm2
+    - structure.units.rudder.spar.GJ_Nm2
+    - structure.units.rudder.spar.mass_per_length_kgpm
+    - structure.units.rudder.spar.polar_inertia_per_length_kgm
     - structure.units.fin.rigid_sections[*].mass_kg
     - structure.units.fin.rigid_sections[*].inertia_kgm2[*]
     - structure.units.rudder.rigid_sections[*].mass_kg

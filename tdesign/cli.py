@@ -186,7 +186,8 @@ def _cmd_flutter(args: argparse.Namespace) -> int:
     loaded, model, condition = _aeroelastic_inputs(args)
     settings = FlutterSettings(speed_max=args.speed_max, n_speeds=args.speeds,
                                n_modes=args.modes, damping=args.damping, density=args.density,
-                               linearization=args.linearization, deformed=args.deformed)
+                               linearization=args.linearization, deformed=args.deformed,
+                               symmetry=args.symmetry)
     result = flutter_analysis(model, condition, settings)
     output = result.to_dict()
     output.update({"alpha_deg": args.alpha_deg, "beta_deg": args.beta_deg,
@@ -379,6 +380,9 @@ def build_parser() -> argparse.ArgumentParser:
     flutter.add_argument("--modes", type=_count, default=16, help="modes (default 16)")
     flutter.add_argument("--damping", type=_finite, default=0.01,
                          help="structural damping ratio of every mode (default 0.01)")
+    flutter.add_argument("--symmetry", choices=("all", "antisymmetric", "symmetric"),
+                         default="all", help="flutter of the modes of one symmetry about 0xy "
+                         "only (symmetric conditions; default all)")
     flutter.set_defaults(handler=_cmd_flutter)
 
     static = commands.add_parser("static", help="static aeroelastic equilibrium (eq. 17)")

@@ -1,4 +1,6 @@
-"""The reference T-tail: results must be smooth through zero setting and angle (issue 6)."""
+"""The reference T-tail (issue 6): the calibrated model meets the paper's Tables 1-3 and its
+216 mm static deflection, its flutter speed is pinned, and results are smooth through zero
+setting and angle."""
 
 from __future__ import annotations
 
@@ -9,11 +11,20 @@ import numpy as np
 import pytest
 
 from tdesign.aeroelastic.analysis import FlutterSettings, condition_from_degrees, flutter_analysis
+from tdesign.study.calibration import matched_modes
 from tdesign.study.model_file import load_model
+from tdesign.study.yaml_io import YamlDocument
 
-MODEL = Path(__file__).parents[1] / "studies" / "models" / "dsm_ttail.yaml"
+STUDIES = Path(__file__).parents[1] / "studies"
+MODEL = STUDIES / "models" / "dsm_ttail.yaml"
+CALIBRATED = STUDIES / "models" / "dsm_ttail_calibrated.yaml"
 SETTINGS = FlutterSettings(n_modes=12, n_speeds=40)
+ANTISYMMETRIC = FlutterSettings(n_modes=16, n_speeds=60, symmetry="antisymmetric")
 ANGLES = (-1.0, -0.5, 0.0, 0.5, 1.0)
+# What tdesign run studies/dsm_calibration.yaml wrote into dsm_ttail_calibrated.yaml: the
+# mode matched to each target of the study, in the study's order (Tables 2, 1 and 3).
+CALIBRATED_HZ = (0.9245, 1.460, 3.069, 7.448, 8.912, 12.22,
+                 1.821, 2.615, 4.512, 10.37, 11.18, 11.97, 10.19, 19.19, 18.42)
 
 
 @pytest.fixture(scope="module")
@@ -21,17 +32,76 @@ def model():
     return load_model(MODEL).aeroelastic()
 
 
+@pytest.fixture(scope="module")
+def calibrated():
+    return load_model(CALIBRATED).aeroelastic()
+
+
+def test_calibrated_model_meets_the_published_frequencies_in_order_and_description():
+    targets = YamlDocument(STUDIES / "dsm_calibration.yaml").data["analysis"]["frequencies"]
+    pairs = matched_modes(YamlDocument(CALIBRATED).data, str(CALIBRATED), targets, 24)
+    for (target, frequency, description, _), pinned in zip(pairs, CALIBRATED_HZ):
+        assert description == target["description"], target
+        assert abs(frequency / target["frequency_hz"] - 1.0) < 0.05, (target, frequency)
+        assert frequency == pytest.approx(pinned, rel=1e-3)
+    # the order of Tables 1 and 2 (Table 3's elevator modes are a separate list)
+    for symmetry in ("antisymmetric", "symmetric"):
+        listed = [(t["frequency_hz"], f) for t, f, _, _ in pairs
+                  if t["symmetry"] == symmetry and not t["description"].endswith("elevator")]
+        assert [f for _, f in sorted(listed)] == sorted(f for _, f in listed), symmetry
+
+
+def test_calibrated_model_bends_216_mm_at_12_deg_setting(calibrated):
+    from tdesign.aeroelastic.static import static_equilibrium
+    from tdesign.structure.assembly import assemble
+    from tdesign.structure.modes import modal_analysis
+
+    at = calibrated.with_setting(math.radians(12.0))
+    result = static_equilibrium(at, condition_from_degrees(0.0, speed=25.5),
+                                modal_analysis(assemble(at.structure), 20))
+    assert result.converged
+    tip = result.tip_displacements().set_index("surface").loc["stabilizer_right", "dy_m"]
+    assert tip == pytest.approx(0.216, rel=0.15)       # the issue's tolerance on the paper
+    assert tip == pytest.approx(0.216, rel=0.01)       # what the calibration reached
+
+
+def test_calibrated_antisymmetric_flutter_speed_is_pinned(calibrated):
+    """The envelope's reference point (alpha = phi_st = 0, full linearisation, initial
+    geometry): fin bending-torsion flutter near the paper's frequencies."""
+    result = flutter_analysis(calibrated, condition_from_degrees(0.0), ANTISYMMETRIC)
+    assert result.flutter_speed == pytest.approx(22.48, rel=2e-3)
+    assert 1.1 < result.flutter_frequency_hz < 1.7
+    assert result.critical_mode == "bending of fin"
+
+
+def test_the_symmetries_are_separate_flutter_problems_in_a_symmetric_condition(calibrated):
+    """No sideslip, no deflection: the generalized forces do not couple symmetric and
+    antisymmetric modes, so flutter of all modes is the earlier of the two."""
+    model = calibrated.with_setting(math.radians(3.0))
+    condition = condition_from_degrees(4.0)
+    speeds = {symmetry: flutter_analysis(model, condition, FlutterSettings(
+        n_modes=16, n_speeds=60, symmetry=symmetry)).flutter_speed
+        for symmetry in ("all", "antisymmetric", "symmetric")}
+    assert speeds["all"] == pytest.approx(min(speeds["antisymmetric"], speeds["symmetric"]),
+                                          rel=2e-4)
+    assert speeds["antisymmetric"] != pytest.approx(speeds["symmetric"], rel=0.02)
+
+
+@pytest.mark.parametrize("which", ["representative", "calibrated"])
 @pytest.mark.parametrize("varied", ["phi_st", "alpha"])
-def test_flutter_speed_has_no_jump_through_zero(model, varied):
+def test_flutter_speed_has_no_jump_through_zero(model, calibrated, which, varied):
     """At phi_st = 0 the stabilizer-root filaments lie on the fin tip; a modelling artefact at
     the junction (or a coordinate-based coupling) shows up as a jump in V_f exactly there.  The
-    steps next to zero must be no larger than the neighbouring ones."""
+    steps next to zero must be no larger than the neighbouring ones.  The calibrated model is
+    checked on its antisymmetric flutter, the envelope's."""
+    subject, settings = ((model, SETTINGS) if which == "representative"
+                         else (calibrated, ANTISYMMETRIC))
     speeds = []
     for angle in ANGLES:
         phi = angle if varied == "phi_st" else 0.0
         alpha = angle if varied == "alpha" else 0.0
-        result = flutter_analysis(model.with_setting(math.radians(phi)),
-                                  condition_from_degrees(alpha), SETTINGS)
+        result = flutter_analysis(subject.with_setting(math.radians(phi)),
+                                  condition_from_degrees(alpha), settings)
         speeds.append(result.flutter_speed)
     steps = np.abs(np.diff(speeds))
     inner, outer = steps[1:3], steps[[0, 3]]

@@ -223,6 +223,10 @@ BAD_STUDIES = {
     "bad geometry word": ({"analysis": {**ENVELOPE, "geometry": ["bent"]}},
                           "analysis.geometry[0]"),
     "unsafe tag": ("name: !!python/object/apply:os.system ['echo hacked']\n", None),
+    "symmetry word": ({"analysis": ENVELOPE, "settings": {"symmetry": "both"}},
+                      "settings.symmetry"),
+    "symmetry with sideslip": ({"analysis": {"kind": "flutter", "beta_deg": 2.0},
+                                "settings": {"symmetry": "antisymmetric"}}, "settings.symmetry"),
 }
 
 
@@ -604,3 +608,49 @@ def test_control_twist_and_control_rotation_are_told_apart():
         shares = {d: modes.share(d)[i] for d in modes.energy_shares}
         assert max(shares, key=shares.get) == label.description
         assert sum(shares.values()) == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("margin", [None, 0.1])
+def test_a_description_must_lead_by_the_margin_to_cost_nothing(tmp_path, monkeypatch, margin):
+    """A mode labelled as the target wants still costs runner-up share - own share + margin
+    while its lead is below the margin, so a calibration does not stop where two
+    descriptions tie (the label would flip under the smallest change).  With a margin of 0.1
+    the small model's fin torsion (lead 0.06 over fin bending) pays."""
+    from test_structure_file import SMALL
+    from tdesign.structure.modes import modal_analysis
+    from tdesign.study import calibration
+    from tdesign.study.model_file import load_model
+
+    if margin is not None:
+        monkeypatch.setattr(calibration, "LABEL_MARGIN", margin)
+    margin = calibration.LABEL_MARGIN
+    model_path = tmp_path / "small.yaml"
+    model_path.write_text(SMALL)
+    modes = modal_analysis(load_model(model_path).structure, 6)
+    paid = []
+    for j, label in enumerate(modes.labels):
+        shares = sorted((float(modes.share(d)[j]) for d in modes.energy_shares), reverse=True)
+        target = {"symmetry": label.symmetry, "description": label.description,
+                  "frequency_hz": float(modes.frequencies_hz[j])}
+        (_, frequency, description, mismatch), = calibration.match_modes(modes, [target])
+        assert frequency == pytest.approx(modes.frequencies_hz[j]) and description == \
+            label.description
+        assert mismatch == pytest.approx(max(margin - (shares[0] - shares[1]), 0.0),
+                                         abs=1e-12)
+        paid.append(mismatch > 0)
+    assert any(paid) == (margin > 0.061)
+
+
+def test_sizing_refuses_a_flutter_symmetry(tmp_path, capsys):
+    """Sizing and Pareto studies search flutter of all modes: a symmetry setting would be
+    silently ignored, so it is refused."""
+    from tdesign.study.yaml_io import YamlDocument
+
+    study = YamlDocument(ROOT / "studies" / "dsm_sizing.yaml").data
+    study["model"] = str(ROOT / "studies" / "models" / "dsm_ttail.yaml")
+    study["settings"] = {**study.get("settings", {}), "symmetry": "antisymmetric"}
+    path = tmp_path / "sizing.yaml"
+    path.write_text(yaml.safe_dump(study, sort_keys=False))
+    assert main(["validate", str(path)]) == 2
+    error = capsys.readouterr().err
+    assert "settings.symmetry" in error and "expected `all`" in error

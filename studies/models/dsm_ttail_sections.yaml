@@ -10,8 +10,23 @@
 #     give, and ask for more torsional stiffness than a solid rectangle has for its bending;
 #   * the fin-tip rigid section carries the T-junction fairing (0.6 kg, roll and yaw inertia
 #     0.3 kg m^2) that sets the antisymmetric stabilizer modes against the fin's;
-#   * the elevator actuator is softer (8 N m/rad: the paper's elevator rotation is 10.55 Hz).
-# The numbers here are first guesses; the calibration scales them.
+#   * the elevator actuator is softer (8 N m/rad: the paper's elevator rotation is 10.55 Hz);
+#   * the rudder spar is given by the section properties of its 30 x 6 mm aluminium rectangle
+#     (the same numbers), so that the calibration's overall scale leaves the material alone;
+#   * the rudder and elevator fittings slide along the hinge line (`slides: true`) except the
+#     one with the actuator: with every fitting fixed, control spar and surface spar form a
+#     frame so stiff in plane that the stabilizer has no second in-plane mode below 40 Hz,
+#     where the paper has one at 10.3 Hz.
+# The numbers are the starting point the calibration scales.  The first guesses (a 0.6 kg
+# junction, stabilizer GJ 23 N m^2 at the root, an 8 N m/rad elevator actuator, evenly spread
+# rigid-section masses: see git history) were revised once, to the result of the calibration
+# from them rounded to two significant figures per parameter group: the stabilizer is about
+# five times stiffer in torsion (its first torsion was near 3 Hz, the paper's is 11.8-11.9 Hz),
+# its bending stiffness falls about nine-fold root to tip (the symmetric bending pair is 2.6
+# times apart), most of its mass sits at mid-span, fin and junction are heavier.  From the
+# original guesses the calibration's outcome hung on the smallest change of its inputs (15 of
+# 15 frequencies within 5 % in one run, 7 of 15 after a change of 1e-7 in one input); from
+# these it ends within 5 % whatever the settings or a perturbation of the start (README).
 name: dsm_ttail_sections
 description: 'representative T-tail DSM with explicit spar sections: the starting point of the calibration'
 reference:
@@ -55,105 +70,106 @@ structure:
     chord_axis: [-1.0, 0.0, 0.0]
     elements: 10
     spar:
-    - {EI_flap_Nm2: 375.0, EI_chord_Nm2: 75.0, GJ_Nm2: 562.5, EA_N: 100000000.0, mass_per_length_kgpm: 0.8,
-      polar_inertia_per_length_kgm: 0.0001, elements: 2}
-    - {EI_flap_Nm2: 325.0, EI_chord_Nm2: 65.0, GJ_Nm2: 487.5, EA_N: 100000000.0, mass_per_length_kgpm: 0.8,
-      polar_inertia_per_length_kgm: 0.0001, elements: 2}
-    - {EI_flap_Nm2: 275.0, EI_chord_Nm2: 55.0, GJ_Nm2: 412.5, EA_N: 100000000.0, mass_per_length_kgpm: 0.8,
-      polar_inertia_per_length_kgm: 0.0001, elements: 2}
-    - {EI_flap_Nm2: 225.0, EI_chord_Nm2: 45.0, GJ_Nm2: 337.5, EA_N: 100000000.0, mass_per_length_kgpm: 0.8,
-      polar_inertia_per_length_kgm: 0.0001, elements: 2}
-    - {EI_flap_Nm2: 175.0, EI_chord_Nm2: 35.0, GJ_Nm2: 262.5, EA_N: 100000000.0, mass_per_length_kgpm: 0.8,
-      polar_inertia_per_length_kgm: 0.0001, elements: 2}
+    - {EI_flap_Nm2: 123.5, EI_chord_Nm2: 444.0, GJ_Nm2: 228.9, EA_N: 37000000.0, mass_per_length_kgpm: 0.296,
+      polar_inertia_per_length_kgm: 3.7e-05, elements: 2}
+    - {EI_flap_Nm2: 107.0, EI_chord_Nm2: 384.8, GJ_Nm2: 198.4, EA_N: 37000000.0, mass_per_length_kgpm: 0.296,
+      polar_inertia_per_length_kgm: 3.7e-05, elements: 2}
+    - {EI_flap_Nm2: 437.5, EI_chord_Nm2: 325.6, GJ_Nm2: 167.9, EA_N: 37000000.0, mass_per_length_kgpm: 0.296,
+      polar_inertia_per_length_kgm: 3.7e-05, elements: 2}
+    - {EI_flap_Nm2: 358.0, EI_chord_Nm2: 266.4, GJ_Nm2: 137.4, EA_N: 37000000.0, mass_per_length_kgpm: 0.296,
+      polar_inertia_per_length_kgm: 3.7e-05, elements: 2}
+    - {EI_flap_Nm2: 278.4, EI_chord_Nm2: 207.2, GJ_Nm2: 106.8, EA_N: 37000000.0, mass_per_length_kgpm: 0.296,
+      polar_inertia_per_length_kgm: 3.7e-05, elements: 2}
     rigid_sections:
     - node: 0
-      mass_kg: 0.125
+      mass_kg: 0.3191
       cg_offset_m: [-0.05, 0, 0]
-      inertia_kgm2: [2.60417e-05, 0.0104167, 0.0104427]
+      inertia_kgm2: [6.648e-05, 0.02659, 0.02666]
     - node: 1
-      mass_kg: 0.25
+      mass_kg: 0.6382
       cg_offset_m: [-0.048, 0, 0]
-      inertia_kgm2: [0.000208333, 0.0192, 0.0194083]
+      inertia_kgm2: [0.0005319, 0.04902, 0.04955]
     - node: 2
-      mass_kg: 0.25
+      mass_kg: 0.6382
       cg_offset_m: [-0.046, 0, 0]
-      inertia_kgm2: [0.000208333, 0.0176333, 0.0178417]
+      inertia_kgm2: [0.0005319, 0.04502, 0.04555]
     - node: 3
-      mass_kg: 0.25
+      mass_kg: 0.6382
       cg_offset_m: [-0.044, 0, 0]
-      inertia_kgm2: [0.000208333, 0.0161333, 0.0163417]
+      inertia_kgm2: [0.0005319, 0.04119, 0.04172]
     - node: 4
-      mass_kg: 0.25
+      mass_kg: 0.6382
       cg_offset_m: [-0.042, 0, 0]
-      inertia_kgm2: [0.000208333, 0.0147, 0.0149083]
+      inertia_kgm2: [0.0005319, 0.03753, 0.03806]
     - node: 5
-      mass_kg: 0.25
+      mass_kg: 0.6382
       cg_offset_m: [-0.04, 0, 0]
-      inertia_kgm2: [0.000208333, 0.0133333, 0.0135417]
+      inertia_kgm2: [0.0005319, 0.03404, 0.03457]
     - node: 6
-      mass_kg: 0.25
+      mass_kg: 0.6382
       cg_offset_m: [-0.038, 0, 0]
-      inertia_kgm2: [0.000208333, 0.0120333, 0.0122417]
+      inertia_kgm2: [0.0005319, 0.03072, 0.03125]
     - node: 7
-      mass_kg: 0.25
+      mass_kg: 0.6382
       cg_offset_m: [-0.036, 0, 0]
-      inertia_kgm2: [0.000208333, 0.0108, 0.0110083]
+      inertia_kgm2: [0.0005319, 0.02757, 0.0281]
     - node: 8
-      mass_kg: 0.25
+      mass_kg: 0.6382
       cg_offset_m: [-0.034, 0, 0]
-      inertia_kgm2: [0.000208333, 0.00963333, 0.00984167]
+      inertia_kgm2: [0.0005319, 0.02459, 0.02513]
     - node: 9
-      mass_kg: 0.25
+      mass_kg: 0.6382
       cg_offset_m: [-0.032, 0, 0]
-      inertia_kgm2: [0.000208333, 0.00853333, 0.00874167]
+      inertia_kgm2: [0.0005319, 0.02179, 0.02232]
     - node: 10
-      mass_kg: 0.6
+      mass_kg: 1.554
       cg_offset_m: [-0.03, 0, 0]
-      inertia_kgm2: [0.3, 0.3, 0.05]
+      inertia_kgm2: [0.07548, 0.111, 0.00481]
   - name: rudder
     surface: fin
     root_m: [-0.74202, 0.1, 0.0]
     tip_m: [-1.07818, 0.9, 0.0]
     chord_axis: [-1.0, 0.0, 0.0]
     elements: 8
-    spar: {width_m: 0.03, height_m: 0.006, material: aluminium}
+    spar: {EI_flap_Nm2: 13.99, EI_chord_Nm2: 349.6, GJ_Nm2: 18.51, EA_N: 4662000.0, mass_per_length_kgpm: 0.1798,
+      polar_inertia_per_length_kgm: 1.403e-05}
     rigid_sections:
     - node: 0
-      mass_kg: 0.025
+      mass_kg: 0.00925
       cg_offset_m: [-0.1152, 0, 0]
-      inertia_kgm2: [5.20833e-06, 0.0001728, 0.000178008]
+      inertia_kgm2: [1.927e-06, 6.394e-05, 6.586e-05]
     - node: 1
-      mass_kg: 0.05
+      mass_kg: 0.0185
       cg_offset_m: [-0.1104, 0, 0]
-      inertia_kgm2: [4.16667e-05, 0.0003174, 0.000359067]
+      inertia_kgm2: [1.542e-05, 0.0001174, 0.0001329]
     - node: 2
-      mass_kg: 0.05
+      mass_kg: 0.0185
       cg_offset_m: [-0.1056, 0, 0]
-      inertia_kgm2: [4.16667e-05, 0.0002904, 0.000332067]
+      inertia_kgm2: [1.542e-05, 0.0001074, 0.0001229]
     - node: 3
-      mass_kg: 0.05
+      mass_kg: 0.0185
       cg_offset_m: [-0.1008, 0, 0]
-      inertia_kgm2: [4.16667e-05, 0.0002646, 0.000306267]
+      inertia_kgm2: [1.542e-05, 9.79e-05, 0.0001133]
     - node: 4
-      mass_kg: 0.05
+      mass_kg: 0.0185
       cg_offset_m: [-0.096, 0, 0]
-      inertia_kgm2: [4.16667e-05, 0.00024, 0.000281667]
+      inertia_kgm2: [1.542e-05, 8.88e-05, 0.0001042]
     - node: 5
-      mass_kg: 0.05
+      mass_kg: 0.0185
       cg_offset_m: [-0.0912, 0, 0]
-      inertia_kgm2: [4.16667e-05, 0.0002166, 0.000258267]
+      inertia_kgm2: [1.542e-05, 8.014e-05, 9.556e-05]
     - node: 6
-      mass_kg: 0.05
+      mass_kg: 0.0185
       cg_offset_m: [-0.0864, 0, 0]
-      inertia_kgm2: [4.16667e-05, 0.0001944, 0.000236067]
+      inertia_kgm2: [1.542e-05, 7.193e-05, 8.734e-05]
     - node: 7
-      mass_kg: 0.05
+      mass_kg: 0.0185
       cg_offset_m: [-0.0816, 0, 0]
-      inertia_kgm2: [4.16667e-05, 0.0001734, 0.000215067]
+      inertia_kgm2: [1.542e-05, 6.416e-05, 7.957e-05]
     - node: 8
-      mass_kg: 0.025
+      mass_kg: 0.00925
       cg_offset_m: [-0.0768, 0, 0]
-      inertia_kgm2: [5.20833e-06, 7.68e-05, 8.20083e-05]
+      inertia_kgm2: [1.927e-06, 2.842e-05, 3.034e-05]
     balance_masses:
     - {node: 6, mass_kg: 0.0, arm_m: 0.06}
   - name: stabilizer
@@ -164,61 +180,61 @@ structure:
     chord_axis: [-1.0, 0.0, 0.0]
     elements: 10
     spar:
-    - {EI_flap_Nm2: 460.0, EI_chord_Nm2: 55.2, GJ_Nm2: 23.3, EA_N: 100000000.0, mass_per_length_kgpm: 0.5,
-      polar_inertia_per_length_kgm: 5.0e-05, elements: 2}
-    - {EI_flap_Nm2: 380.0, EI_chord_Nm2: 45.6, GJ_Nm2: 19.9, EA_N: 100000000.0, mass_per_length_kgpm: 0.5,
-      polar_inertia_per_length_kgm: 5.0e-05, elements: 2}
-    - {EI_flap_Nm2: 300.0, EI_chord_Nm2: 36.0, GJ_Nm2: 16.5, EA_N: 100000000.0, mass_per_length_kgpm: 0.5,
-      polar_inertia_per_length_kgm: 5.0e-05, elements: 2}
-    - {EI_flap_Nm2: 220.0, EI_chord_Nm2: 26.4, GJ_Nm2: 13.1, EA_N: 100000000.0, mass_per_length_kgpm: 0.5,
-      polar_inertia_per_length_kgm: 5.0e-05, elements: 2}
-    - {EI_flap_Nm2: 140.0, EI_chord_Nm2: 16.8, GJ_Nm2: 9.7, EA_N: 100000000.0, mass_per_length_kgpm: 0.5,
-      polar_inertia_per_length_kgm: 5.0e-05, elements: 2}
+    - {EI_flap_Nm2: 165.1, EI_chord_Nm2: 32.68, GJ_Nm2: 40.52, EA_N: 37000000.0, mass_per_length_kgpm: 0.185,
+      polar_inertia_per_length_kgm: 1.85e-05, elements: 2}
+    - {EI_flap_Nm2: 136.4, EI_chord_Nm2: 27.0, GJ_Nm2: 34.61, EA_N: 37000000.0, mass_per_length_kgpm: 0.185,
+      polar_inertia_per_length_kgm: 1.85e-05, elements: 2}
+    - {EI_flap_Nm2: 12.21, EI_chord_Nm2: 5.861, GJ_Nm2: 28.69, EA_N: 37000000.0, mass_per_length_kgpm: 0.185,
+      polar_inertia_per_length_kgm: 1.85e-05, elements: 2}
+    - {EI_flap_Nm2: 8.954, EI_chord_Nm2: 4.298, GJ_Nm2: 22.78, EA_N: 37000000.0, mass_per_length_kgpm: 0.185,
+      polar_inertia_per_length_kgm: 1.85e-05, elements: 2}
+    - {EI_flap_Nm2: 5.698, EI_chord_Nm2: 2.735, GJ_Nm2: 16.87, EA_N: 37000000.0, mass_per_length_kgpm: 0.185,
+      polar_inertia_per_length_kgm: 1.85e-05, elements: 2}
     rigid_sections:
     - node: 0
-      mass_kg: 0.1
-      cg_offset_m: [-0.0275, 0, 0]
-      inertia_kgm2: [2.52083e-05, 0.00254604, 0.00252083]
+      mass_kg: 0.01036
+      cg_offset_m: [-0.009075, 0, 0]
+      inertia_kgm2: [2.612e-06, 0.0001846, 0.0002873]
     - node: 1
-      mass_kg: 0.2
-      cg_offset_m: [-0.0259875, 0, 0]
-      inertia_kgm2: [0.000201667, 0.004704, 0.00450233]
+      mass_kg: 0.02072
+      cg_offset_m: [-0.008576, 0, 0]
+      inertia_kgm2: [2.089e-05, 0.0003411, 0.0005131]
     - node: 2
-      mass_kg: 0.2
-      cg_offset_m: [-0.024475, 0, 0]
-      inertia_kgm2: [0.000201667, 0.00419517, 0.0039935]
+      mass_kg: 0.02072
+      cg_offset_m: [-0.008077, 0, 0]
+      inertia_kgm2: [2.089e-05, 0.0003042, 0.0004551]
     - node: 3
-      mass_kg: 0.2
-      cg_offset_m: [-0.0229625, 0, 0]
-      inertia_kgm2: [0.000201667, 0.00371684, 0.00351518]
+      mass_kg: 0.02072
+      cg_offset_m: [-0.007578, 0, 0]
+      inertia_kgm2: [2.089e-05, 0.0002695, 0.0004006]
     - node: 4
-      mass_kg: 0.2
-      cg_offset_m: [-0.02145, 0, 0]
-      inertia_kgm2: [0.000201667, 0.00326902, 0.00306735]
+      mass_kg: 0.3108
+      cg_offset_m: [-0.007079, 0, 0]
+      inertia_kgm2: [0.0003134, 0.003556, 0.005243]
     - node: 5
-      mass_kg: 0.2
-      cg_offset_m: [-0.0199375, 0, 0]
-      inertia_kgm2: [0.000201667, 0.00285169, 0.00265003]
+      mass_kg: 0.3108
+      cg_offset_m: [-0.006579, 0, 0]
+      inertia_kgm2: [0.0003134, 0.003102, 0.00453]
     - node: 6
-      mass_kg: 0.2
-      cg_offset_m: [-0.018425, 0, 0]
-      inertia_kgm2: [0.000201667, 0.00246487, 0.0022632]
+      mass_kg: 0.3108
+      cg_offset_m: [-0.00608, 0, 0]
+      inertia_kgm2: [0.0003134, 0.002681, 0.003869]
     - node: 7
-      mass_kg: 0.2
-      cg_offset_m: [-0.0169125, 0, 0]
-      inertia_kgm2: [0.000201667, 0.00210855, 0.00190688]
+      mass_kg: 0.3108
+      cg_offset_m: [-0.005581, 0, 0]
+      inertia_kgm2: [0.0003134, 0.002294, 0.00326]
     - node: 8
-      mass_kg: 0.2
-      cg_offset_m: [-0.0154, 0, 0]
-      inertia_kgm2: [0.000201667, 0.00178273, 0.00158107]
+      mass_kg: 0.01332
+      cg_offset_m: [-0.005082, 0, 0]
+      inertia_kgm2: [1.343e-05, 8.311e-05, 0.0001158]
     - node: 9
-      mass_kg: 0.2
-      cg_offset_m: [-0.0138875, 0, 0]
-      inertia_kgm2: [0.000201667, 0.00148742, 0.00128575]
+      mass_kg: 0.01332
+      cg_offset_m: [-0.004583, 0, 0]
+      inertia_kgm2: [1.343e-05, 6.934e-05, 9.419e-05]
     - node: 10
-      mass_kg: 0.1
-      cg_offset_m: [-0.012375, 0, 0]
-      inertia_kgm2: [2.52083e-05, 0.000535677, 0.000510469]
+      mass_kg: 0.00666
+      cg_offset_m: [-0.004084, 0, 0]
+      inertia_kgm2: [1.679e-06, 2.497e-05, 3.74e-05]
   - name: elevator
     surface: stabilizer
     mirror: true
@@ -227,61 +243,61 @@ structure:
     chord_axis: [-1.0, 0.0, 0.0]
     elements: 10
     spar:
-    - {EI_flap_Nm2: 37.5, EI_chord_Nm2: 150.0, GJ_Nm2: 2.35, EA_N: 10000000.0, mass_per_length_kgpm: 0.1,
-      polar_inertia_per_length_kgm: 1.0e-05, elements: 2}
-    - {EI_flap_Nm2: 32.5, EI_chord_Nm2: 130.0, GJ_Nm2: 2.05, EA_N: 10000000.0, mass_per_length_kgpm: 0.1,
-      polar_inertia_per_length_kgm: 1.0e-05, elements: 2}
-    - {EI_flap_Nm2: 27.5, EI_chord_Nm2: 110.0, GJ_Nm2: 1.75, EA_N: 10000000.0, mass_per_length_kgpm: 0.1,
-      polar_inertia_per_length_kgm: 1.0e-05, elements: 2}
-    - {EI_flap_Nm2: 22.5, EI_chord_Nm2: 90.0, GJ_Nm2: 1.45, EA_N: 10000000.0, mass_per_length_kgpm: 0.1,
-      polar_inertia_per_length_kgm: 1.0e-05, elements: 2}
-    - {EI_flap_Nm2: 17.5, EI_chord_Nm2: 70.0, GJ_Nm2: 1.15, EA_N: 10000000.0, mass_per_length_kgpm: 0.1,
-      polar_inertia_per_length_kgm: 1.0e-05, elements: 2}
+    - {EI_flap_Nm2: 4.579, EI_chord_Nm2: 18.32, GJ_Nm2: 0.1478, EA_N: 3700000.0, mass_per_length_kgpm: 0.037,
+      polar_inertia_per_length_kgm: 3.7e-06, elements: 2}
+    - {EI_flap_Nm2: 3.968, EI_chord_Nm2: 15.87, GJ_Nm2: 0.1289, EA_N: 3700000.0, mass_per_length_kgpm: 0.037,
+      polar_inertia_per_length_kgm: 3.7e-06, elements: 2}
+    - {EI_flap_Nm2: 3.358, EI_chord_Nm2: 13.43, GJ_Nm2: 0.1101, EA_N: 3700000.0, mass_per_length_kgpm: 0.037,
+      polar_inertia_per_length_kgm: 3.7e-06, elements: 2}
+    - {EI_flap_Nm2: 2.747, EI_chord_Nm2: 10.99, GJ_Nm2: 0.0912, EA_N: 3700000.0, mass_per_length_kgpm: 0.037,
+      polar_inertia_per_length_kgm: 3.7e-06, elements: 2}
+    - {EI_flap_Nm2: 2.137, EI_chord_Nm2: 8.547, GJ_Nm2: 0.07233, EA_N: 3700000.0, mass_per_length_kgpm: 0.037,
+      polar_inertia_per_length_kgm: 3.7e-06, elements: 2}
     rigid_sections:
     - node: 0
-      mass_kg: 0.02
-      cg_offset_m: [-0.066, 0, 0]
-      inertia_kgm2: [5.04167e-06, 5.04167e-05, 4.5375e-05]
+      mass_kg: 0.002146
+      cg_offset_m: [-0.03234, 0, 0]
+      inertia_kgm2: [5.41e-07, 5.41e-06, 4.869e-06]
     - node: 1
-      mass_kg: 0.04
-      cg_offset_m: [-0.06237, 0, 0]
-      inertia_kgm2: [4.03333e-05, 0.000121375, 8.1042e-05]
+      mass_kg: 0.004292
+      cg_offset_m: [-0.03056, 0, 0]
+      inertia_kgm2: [4.328e-06, 1.302e-05, 8.696e-06]
     - node: 2
-      mass_kg: 0.04
-      cg_offset_m: [-0.05874, 0, 0]
-      inertia_kgm2: [4.03333e-05, 0.000112216, 7.18831e-05]
+      mass_kg: 0.004292
+      cg_offset_m: [-0.02878, 0, 0]
+      inertia_kgm2: [4.328e-06, 1.204e-05, 7.713e-06]
     - node: 3
-      mass_kg: 0.04
-      cg_offset_m: [-0.05511, 0, 0]
-      inertia_kgm2: [4.03333e-05, 0.000103607, 6.32732e-05]
+      mass_kg: 0.004292
+      cg_offset_m: [-0.027, 0, 0]
+      inertia_kgm2: [4.328e-06, 1.112e-05, 6.789e-06]
     - node: 4
-      mass_kg: 0.04
-      cg_offset_m: [-0.05148, 0, 0]
-      inertia_kgm2: [4.03333e-05, 9.55456e-05, 5.52123e-05]
+      mass_kg: 0.004292
+      cg_offset_m: [-0.02523, 0, 0]
+      inertia_kgm2: [4.328e-06, 1.025e-05, 5.924e-06]
     - node: 5
-      mass_kg: 0.04
-      cg_offset_m: [-0.04785, 0, 0]
-      inertia_kgm2: [4.03333e-05, 8.80338e-05, 4.77005e-05]
+      mass_kg: 0.004292
+      cg_offset_m: [-0.02345, 0, 0]
+      inertia_kgm2: [4.328e-06, 9.446e-06, 5.118e-06]
     - node: 6
-      mass_kg: 0.04
-      cg_offset_m: [-0.04422, 0, 0]
-      inertia_kgm2: [4.03333e-05, 8.1071e-05, 4.07377e-05]
+      mass_kg: 0.004292
+      cg_offset_m: [-0.02167, 0, 0]
+      inertia_kgm2: [4.328e-06, 8.699e-06, 4.371e-06]
     - node: 7
-      mass_kg: 0.04
-      cg_offset_m: [-0.04059, 0, 0]
-      inertia_kgm2: [4.03333e-05, 7.46573e-05, 3.43239e-05]
+      mass_kg: 0.004292
+      cg_offset_m: [-0.01989, 0, 0]
+      inertia_kgm2: [4.328e-06, 8.011e-06, 3.683e-06]
     - node: 8
-      mass_kg: 0.04
-      cg_offset_m: [-0.03696, 0, 0]
-      inertia_kgm2: [4.03333e-05, 6.87925e-05, 2.84592e-05]
+      mass_kg: 0.004292
+      cg_offset_m: [-0.01811, 0, 0]
+      inertia_kgm2: [4.328e-06, 7.381e-06, 3.054e-06]
     - node: 9
-      mass_kg: 0.04
-      cg_offset_m: [-0.03333, 0, 0]
-      inertia_kgm2: [4.03333e-05, 6.34769e-05, 2.31435e-05]
+      mass_kg: 0.004292
+      cg_offset_m: [-0.01633, 0, 0]
+      inertia_kgm2: [4.328e-06, 6.811e-06, 2.483e-06]
     - node: 10
-      mass_kg: 0.02
-      cg_offset_m: [-0.0297, 0, 0]
-      inertia_kgm2: [5.04167e-06, 1.42301e-05, 9.18844e-06]
+      mass_kg: 0.002146
+      cg_offset_m: [-0.01455, 0, 0]
+      inertia_kgm2: [5.41e-07, 1.527e-06, 9.859e-07]
     balance_masses:
     - {node: 9, mass_kg: 0.0, arm_m: 0.05}
   joints:
@@ -290,17 +306,17 @@ structure:
   - control: rudder
     parent: fin
     attachments:
-    - {node: 0, parent_node: 1}
-    - {node: 2, parent_node: 3, actuator_stiffness_nmprad: 60.0}
-    - {node: 5, parent_node: 6}
-    - {node: 8, parent_node: 9}
+    - {node: 0, parent_node: 1, slides: true}
+    - {node: 2, parent_node: 3, actuator_stiffness_nmprad: 22.2}
+    - {node: 5, parent_node: 6, slides: true}
+    - {node: 8, parent_node: 9, slides: true}
   - control: elevator
     parent: stabilizer
     attachments:
-    - {node: 1, parent_node: 1}
-    - {node: 3, parent_node: 3}
-    - {node: 5, parent_node: 5, actuator_stiffness_nmprad: 8.0}
-    - {node: 6, parent_node: 6}
-    - {node: 7, parent_node: 7}
-    - {node: 9, parent_node: 9}
-    - {node: 10, parent_node: 10}
+    - {node: 1, parent_node: 1, slides: true}
+    - {node: 3, parent_node: 3, slides: true}
+    - {node: 5, parent_node: 5, actuator_stiffness_nmprad: 0.592}
+    - {node: 6, parent_node: 6, slides: true}
+    - {node: 7, parent_node: 7, slides: true}
+    - {node: 9, parent_node: 9, slides: true}
+    - {node: 10, parent_node: 10, slides: true}

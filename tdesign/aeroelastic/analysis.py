@@ -38,6 +38,11 @@ class FlutterSettings:
     linearization : ``full`` or ``classical``.
     deformed : linearise about the static equilibrium at each speed (paper Fig. 6).
     tolerance : relative tolerance of the critical speed.
+    symmetry : ``all``, or ``antisymmetric`` / ``symmetric``: flutter of the modes of that
+        symmetry about 0xy among the ``n_modes`` (the paper's "antisymmetric flutter").  In a
+        symmetric condition (no sideslip, no control deflection) the generalized forces do
+        not couple the two symmetries, so each is a flutter problem of its own and the split
+        is exact; the static deformation of the deformed geometry is solved on all modes.
     """
 
     speed_max: float = 60.0
@@ -49,6 +54,7 @@ class FlutterSettings:
     deformed: bool = False
     tolerance: float = 1e-4
     speed_min: float | None = None
+    symmetry: str = "all"
 
     def __post_init__(self) -> None:
         checks = (("speed_max", self.speed_max > 0), ("n_speeds", self.n_speeds >= 2),
@@ -62,10 +68,31 @@ class FlutterSettings:
                              field="linearization")
         if self.speed_min is not None and not 0 < self.speed_min < self.speed_max:
             raise InputError("expected 0 < speed_min < speed_max", field="speed_min")
+        if self.symmetry not in SYMMETRIES:
+            raise InputError(f"expected one of {', '.join(SYMMETRIES)}", field="symmetry")
 
     def speeds(self) -> np.ndarray:
         low = self.speed_min if self.speed_min is not None else self.speed_max / self.n_speeds
         return np.linspace(low, self.speed_max, self.n_speeds)
+
+
+SYMMETRIES = ("all", "antisymmetric", "symmetric")
+
+
+def _kept_modes(modes: ModalResult, condition: FlightCondition, symmetry: str) -> np.ndarray:
+    """Indices of the modes the flutter search keeps: all, or those of one symmetry."""
+    if symmetry == "all":
+        return np.arange(len(modes.omega))
+    if condition.beta != 0.0 or any(angle != 0.0 for angle in condition.deflections.values()):
+        raise InputError(f"flutter of the {symmetry} modes alone needs a symmetric condition "
+                         "(no sideslip, no control deflection): otherwise the symmetries "
+                         "couple", field="symmetry")
+    kept = np.array([i for i, label in enumerate(modes.labels) if label.symmetry == symmetry],
+                    dtype=int)
+    if kept.size == 0:
+        raise InputError(f"no {symmetry} mode among the {len(modes.omega)} modes",
+                         field="symmetry")
+    return kept
 
 
 def flutter_analysis(model: AeroelasticModel, condition: FlightCondition,
@@ -78,18 +105,22 @@ def flutter_analysis(model: AeroelasticModel, condition: FlightCondition,
         raise InputError("flutter needs a structure without zero-frequency modes "
                          f"(mode {modes.mechanisms[0] + 1} is a mechanism: "
                          f"{modes.labels[modes.mechanisms[0]].description})", field="structure")
-    labels = [label.description for label in modes.labels]
+    kept = _kept_modes(modes, condition, settings.symmetry)
+    block = np.ix_(kept, kept)
+    labels = [modes.labels[i].description for i in kept]
+    omega = modes.omega[kept]
     rho = settings.density
     extra = {"deformed": settings.deformed, "linearization": settings.linearization,
-             "n_modes": len(modes.omega), "damping": settings.damping}
+             "n_modes": len(omega), "damping": settings.damping,
+             "symmetry": settings.symmetry}
     if not settings.deformed:
         base = linearisation_base(model, condition, settings.linearization, modes.assembly)
-        cq, cqdot = base.linearise(modes.shapes)
+        cq, cqdot = base.linearise(modes.shapes[:, kept])
 
         def aero_at(speed: float):
             return rho * speed**2 * cq, rho * speed * cqdot
 
-        result = flutter_search(modes.omega, settings.damping, aero_at, settings.speeds(),
+        result = flutter_search(omega, settings.damping, aero_at, settings.speeds(),
                                 labels, settings.tolerance)
         return replace(result, extra={**extra, "iterations": 0})
 
@@ -124,9 +155,9 @@ def flutter_analysis(model: AeroelasticModel, condition: FlightCondition,
             else:   # the equilibrium was linearised on the modes already
                 coefficients[speed] = equilibrium.coefficients
         cq_unit, cqdot_unit = coefficients[speed]
-        return rho * speed**2 * cq_unit, rho * speed * cqdot_unit
+        return rho * speed**2 * cq_unit[block], rho * speed * cqdot_unit[block]
 
-    result = flutter_search(modes.omega, settings.damping, aero_at, settings.speeds(), labels,
+    result = flutter_search(omega, settings.damping, aero_at, settings.speeds(), labels,
                             settings.tolerance, static_solves=lambda: len(solved))
     at_flutter = solved.get(result.flutter_speed) if result.flutter_speed else None
     iterations = at_flutter.iterations if at_flutter is not None else None

@@ -19,6 +19,10 @@ import json
 import numpy as np
 
 LABEL_MISMATCH = 1.0     # residual added when a target gets a mode of another description
+# A description must lead the runner-up by this share of the mode's strain energy before its
+# mismatch is zero: a calibration that stops where two descriptions tie could flip a label
+# under the smallest change of the model.
+LABEL_MARGIN = 0.05
 
 
 def match_modes(modes, targets: list[dict]) -> list[tuple[dict, float | None, str | None, float]]:
@@ -26,8 +30,8 @@ def match_modes(modes, targets: list[dict]) -> list[tuple[dict, float | None, st
 
     The cost of a pair is the log frequency error plus a content mismatch: ``LABEL_MISMATCH``
     times how far the share of the mode's energy in the target's description falls short of
-    the largest share of any other description (zero when the mode is labelled as the target
-    wants).  A target takes the nearest mode of its own kind and falls back to another mode of
+    the largest share of any other description plus ``LABEL_MARGIN`` (zero when the mode is
+    labelled as the target wants, by that margin).  A target takes the nearest mode of its own kind and falls back to another mode of
     its symmetry only when none of its kind is near; the shares vary smoothly with the
     parameters, so the residual does too while modes reorder and trade content.  Returns
     (target, frequency, description, mismatch) per target.
@@ -41,7 +45,7 @@ def match_modes(modes, targets: list[dict]) -> list[tuple[dict, float | None, st
         own = modes.share(target["description"])
         others = np.max([value for name, value in shares.items()
                          if name != target["description"]], axis=0, initial=0.0)
-        mismatch[i] = LABEL_MISMATCH * np.clip(others - own, 0.0, None)
+        mismatch[i] = LABEL_MISMATCH * np.clip(others - own + LABEL_MARGIN, 0.0, None)
     cost = np.full((len(targets), len(frequencies)), 1e6)
     for i, target in enumerate(targets):
         for j, (f, label) in enumerate(zip(frequencies, modes.labels)):
@@ -146,14 +150,15 @@ def _guided(spec: dict, parameters: list[dict], searched: list[int], bounds, sta
     """The guided stage: every target that names the parameter mainly setting it moves that
     parameter (log) by ``-damping * log(f / f_target) / tuned_power`` per step -- one model
     evaluation a step, where a least-squares step costs one per parameter.  Returns the best
-    design seen (worst log error plus worst content mismatch) and the evaluations used."""
+    design seen by the least-squares objective that follows (the start included, so the stage
+    never hands on a worse point than it was given) and the evaluations used."""
     position = {parameters[i].get("name"): k for k, i in enumerate(searched)}
     z, best, best_score = np.array(start, dtype=float), np.array(start, dtype=float), np.inf
     for _ in range(spec["guided_steps"]):
         pairs = pairs_of(z)
         errors = [np.log(10.0) if f is None else np.log(f / t["frequency_hz"])
                   for t, f, _, _ in pairs]
-        score = float(np.max(np.abs(errors)) + max(m for *_, m in pairs))
+        score = float(np.sum(np.square(errors)) + sum(m * m for *_, m in pairs))
         if score < best_score:
             best, best_score = z.copy(), score
         for (target, *_), error in zip(pairs, errors):

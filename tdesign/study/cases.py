@@ -171,7 +171,8 @@ def _flutter(model, parameters: dict, settings: dict) -> dict:
         speed_max=settings["speed_max_mps"], speed_min=settings["speed_min_mps"],
         n_speeds=settings["n_speeds"], n_modes=settings["n_modes"], damping=settings["damping"],
         density=settings["density_kgpm3"], linearization=parameters["linearization"],
-        deformed=parameters["geometry"] == "deformed", tolerance=settings["tolerance"]))
+        deformed=parameters["geometry"] == "deformed", tolerance=settings["tolerance"],
+        symmetry=settings.get("symmetry", "all")))
     output = result.to_dict()
     output["vg"] = result.table.to_dict(orient="list")
     if result.flutter_speed is None and result.divergence_speed is None:

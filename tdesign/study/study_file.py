@@ -39,6 +39,9 @@ class SettingsSpec(Strict):
     density_kgpm3: PositiveNumber = Field(1.225, description="air density (kg/m^3)")
     tolerance: Annotated[Number, Field(gt=0.0, lt=0.1)] = Field(
         1e-4, description="relative tolerance of the critical speed")
+    symmetry: Literal["all", "antisymmetric", "symmetric"] = Field(
+        "all", description="flutter of all modes, or of the modes of one symmetry about 0xy "
+        "among the n_modes (exact in a symmetric condition: no sideslip, no deflection)")
 
     @model_validator(mode="after")
     def _range(self) -> "SettingsSpec":
@@ -490,6 +493,16 @@ def load_study(path: str | Path) -> LoadedStudy:
             raise document.error(f"no control surface named {name!r} in the model (known: "
                                  f"{', '.join(sorted(known)) or 'none'})",
                                  ("analysis", "deflections_deg", name))
+    if spec.settings.symmetry != "all" and analysis.kind in ("sizing", "pareto"):
+        raise document.error(f"a {analysis.kind} analysis searches flutter of all modes: "
+                             "expected `all`", ("settings", "symmetry"))
+    sideslips = getattr(analysis, "beta_deg", 0.0)
+    sideslips = sideslips if isinstance(sideslips, list) else [sideslips]
+    if spec.settings.symmetry != "all" and (any(sideslips)
+                                            or getattr(analysis, "deflections_deg", None)):
+        raise document.error(f"flutter of the {spec.settings.symmetry} modes alone needs a "
+                             "symmetric condition (no sideslip, no control deflection)",
+                             ("settings", "symmetry"))
     if analysis.kind not in ("aero",) and model.structure is None:
         raise document.error(f"a {analysis.kind} analysis needs a model with a `structure:` "
                              "part", ("model",))
