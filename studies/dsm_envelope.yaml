@@ -2,10 +2,11 @@
 # attack (phi_st = 0) and against stabilizer setting (alpha = 0), the ranges a tunnel test uses,
 # each on the initial geometry (paper Fig. 5) and the deformed geometry (Fig. 6), with the
 # paper's full linearisation and the classical one.
-# NOTE: studies/models/dsm_ttail.yaml is representative and not yet calibrated to Tables 1-3.
+# The model is the calibrated reference T-tail (Tables 1-3 within 5 %, 216 mm); the flutter is
+# that of the antisymmetric modes, as in the paper (settings.symmetry).
 name: dsm_envelope
 description: flutter speed vs alpha and phi_st, initial/deformed geometry, full/classical
-model: models/dsm_ttail.yaml
+model: models/dsm_ttail_calibrated.yaml
 analysis:
   kind: envelope
   alpha_deg: [-6, -4, -2, 0, 2, 4, 6, 8, 10]
@@ -16,6 +17,7 @@ analysis:
   geometry: [initial, deformed]
   linearization: [full, classical]
 settings:
+  symmetry: antisymmetric
   speed_max_mps: 60.0
   n_speeds: 40
   n_modes: 16

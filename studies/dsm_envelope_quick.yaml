@@ -2,7 +2,7 @@
 # paper's (full) and the classical linearisation side by side.
 name: dsm_envelope_quick
 description: alpha x phi_st grid, initial geometry, full and classical linearisation
-model: models/dsm_ttail.yaml
+model: models/dsm_ttail_calibrated.yaml
 analysis:
   kind: envelope
   alpha_deg: [-4.0, 0.0, 4.0]
@@ -11,8 +11,9 @@ analysis:
   geometry: [initial]
   linearization: [full, classical]
 settings:
+  symmetry: antisymmetric
   n_speeds: 40
-  n_modes: 12
+  n_modes: 16
 executor:
   kind: local
   workers: 2

@@ -1,7 +1,7 @@
 # Natural modes of the reference T-tail (compare with the paper's Tables 1-3).
 name: dsm_modes
-description: modes and mass breakdown of the representative T-tail
-model: models/dsm_ttail.yaml
+description: modes and mass breakdown of the calibrated reference T-tail
+model: models/dsm_ttail_calibrated.yaml
 analysis:
   kind: modes
   count: 16

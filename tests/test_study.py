@@ -290,6 +290,21 @@ def test_envelope_report_summarises_the_spread_against_published_figures(tmp_pat
     assert alpha.loc["full", "spread_pct"] > 5.0
     text = (out / "report.md").read_text()
     assert "within the tested 45 m/s" in text and "published: test 1.1-1.2 Hz" in text
+    full = alpha.loc["full"]
+    assert (f"full linearisation {full.vf_first_mps:.1f} -> {full.vf_last_mps:.1f} m/s, "
+            f"spread {full.spread_mps:.1f} m/s") in text
+    assert "classical 0.0 m/s (0 %)" in text
+    assert ("a nose-up angle of attack lowers the critical speed" in text) == \
+        (full.vf_last_mps < full.vf_first_mps)
+
+
+def test_flutter_frequencies_are_grouped_by_mechanism():
+    from tdesign.report.report import frequency_clusters
+
+    found = frequency_clusters(np.array([8.9, 1.2, 1.31, 10.6, 1.17, 8.7]))
+    assert found == [(1.17, 1.31, 3), (8.7, 10.6, 3)]
+    assert frequency_clusters(np.array([])) == []
+    assert frequency_clusters(np.array([2.0, 3.5]), gap=1.5) == [(2.0, 2.0, 1), (3.5, 3.5, 1)]
 
 
 def test_calibration_reaches_its_targets_and_writes_a_model_that_reproduces_them(tmp_path,
@@ -654,3 +669,22 @@ def test_sizing_refuses_a_flutter_symmetry(tmp_path, capsys):
     assert main(["validate", str(path)]) == 2
     error = capsys.readouterr().err
     assert "settings.symmetry" in error and "expected `all`" in error
+
+
+def test_envelope_comparison_reports_the_deformed_geometry_change():
+    from tdesign.report.report import envelope_comparison, envelope_summary
+
+    rows = []
+    for alpha, initial, deformed in ((-4.0, 20.0, 22.0), (0.0, 18.0, 18.0), (4.0, 16.0, 12.0)):
+        for geometry, speed in (("initial", initial), ("deformed", deformed)):
+            rows.append({"alpha_deg": alpha, "phi_st_deg": 0.0, "linearization": "full",
+                         "geometry": geometry, "flutter_speed_mps": speed,
+                         "flutter_frequency_hz": 1.2})
+    table = pd.DataFrame(rows)
+    lines = envelope_comparison(envelope_summary(table), table)
+    assert lines[0].startswith("angle of attack -4 to 4 deg") and "20.0 -> 16.0 m/s" in lines[0]
+    assert "lowers the critical speed" in lines[0]
+    # +10 %, 0 %, -25 %: mean -5 %
+    assert lines[-1] == ("deformed against initial geometry (full linearisation, 3 points): "
+                         "critical speed -5.0 % on average, from -25.0 % (alpha 4, phi_st 0 "
+                         "deg) to +10.0 % (alpha -4, phi_st 0 deg)")
