@@ -83,7 +83,7 @@ def test_every_study_of_the_repository_runs(name, tmp_path, capsys):
     # a sizing (or Pareto) run cut down to eight iterations on six modes may end short of
     # its target
     assert len(table) >= 1 and set(table.status) <= {"ok", "no_flutter", "diverged",
-                                                     "infeasible"}
+                                                     "infeasible", "unmatched"}
     assert (out / "report.html").exists() and (out / "report.md").exists()
     assert (out / "results.parquet").exists()
 
@@ -341,6 +341,14 @@ def test_calibration_reaches_its_targets_and_writes_a_model_that_reproduces_them
     assert found["rotation of rudder"] == pytest.approx(0.8 * rotation, rel=1e-4)
     table = pd.read_csv(out / "calibration_frequencies.csv")
     assert table.error_pct.abs().max() < 0.01
+    assert set(pd.read_csv(out / "results.csv").status) == {"ok"}
+    # a target no mode of its description can meet is a result, not a failure: `unmatched`
+    targets.append({"symmetry": "any", "description": "torsion of stabilizer",
+                    "frequency_hz": 5.0})
+    study["analysis"]["max_evaluations"] = 2
+    path.write_text(yaml.safe_dump(study, sort_keys=False))
+    assert main(["run", str(path), "--out", str(tmp_path / "unmatched")]) == 0
+    assert set(pd.read_csv(tmp_path / "unmatched" / "results.csv").status) == {"unmatched"}
 
 
 def test_a_scale_parameter_keeps_the_distribution_and_the_global_search_finds_it(tmp_path,

@@ -2,8 +2,10 @@
 # ("Results": six units, rectilinear aluminium spars with rigid sections attached).  The paper does
 # not publish dimensions: this geometry is REPRESENTATIVE, at the scale the issue tracker asks
 # for, and its masses and spar sizes are first guesses, not calibrated against the paper's
-# Tables 1-3 (studies/dsm_calibration.yaml calibrates its explicit-section variant,
-# models/dsm_ttail_sections.yaml; the README says where that stands).
+# Tables 1-3: studies/dsm_calibration.yaml calibrates its explicit-section variant,
+# models/dsm_ttail_sections.yaml, into models/dsm_ttail_calibrated.yaml (all 15 frequencies
+# within 5 %, 216 mm), the model of the paper's envelope.  This rectangular-spar model stays
+# the sizing model: its spar widths and heights are the design variables.
 #   fin:        1.0 m high, root chord 1.0 m, tip 0.6 m (mean 0.8 m), LE sweep 35 deg
 #   stabilizer: half-span 1.1 m, root chord 0.55 m, taper 0.45, LE sweep 30 deg, on the fin tip
 #   rudder, elevators: 30 % chord (hinge at 70 % chord)

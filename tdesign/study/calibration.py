@@ -306,5 +306,5 @@ def calibrate(data: dict, source: str, spec: dict, settings: dict,
     message = (f"worst frequency error {worst:.2f} % after {evaluations} evaluations"
                + (f", {unmatched} targets matched to a mode of another description or none"
                   if unmatched else ""))
-    return {"status": "ok" if unmatched == 0 else "diverged", "message": message,
+    return {"status": "ok" if unmatched == 0 else "unmatched", "message": message,
             "outputs": outputs}
