@@ -61,6 +61,7 @@ def envelope_summary(table: pd.DataFrame) -> pd.DataFrame:
                 rows.append({
                     "linearization": linearization, "geometry": geometry,
                     "varied": varied.removesuffix("_deg"), "at": f"{fixed} = {value:g}",
+                    "at_deg": value,
                     "from_deg": branch[varied].iloc[0], "to_deg": branch[varied].iloc[-1],
                     "vf_min_mps": speeds.min(), "vf_max_mps": speeds.max(),
                     "spread_mps": speeds.max() - speeds.min(),
@@ -115,14 +116,14 @@ def envelope_comparison(summary: pd.DataFrame, table: pd.DataFrame) -> list[str]
     for varied, name in (("alpha", "angle of attack"), ("phi_st", "stabilizer setting")):
         rows = summary[(summary.varied == varied) & (summary.geometry == "initial")]
         # on a grid, the line through the other angle's zero (else the first one)
-        through_zero = rows[rows["at"].str.endswith("= 0")]
+        through_zero = rows[rows.at_deg == 0.0]
         rows = (through_zero if len(through_zero) else rows).drop_duplicates("linearization")
         rows = rows.set_index("linearization")
         if "full" not in rows.index:
             continue
         full = rows.loc["full"]
         line = table[(table.geometry == "initial") & (table.linearization == "full")
-                     & (table[_OTHER[varied]] == float(full["at"].split("= ")[1]))
+                     & (table[_OTHER[varied]] == full.at_deg)
                      ].sort_values(f"{varied}_deg")
         ends = line.dropna(subset=["flutter_speed_mps"])
         missing = len(line) - len(ends)
