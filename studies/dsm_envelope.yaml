@@ -20,7 +20,7 @@ settings:
   symmetry: antisymmetric
   speed_max_mps: 60.0
   n_speeds: 40
-  n_modes: 16
+  n_modes: 32
   damping: 0.01
 executor:
   kind: local

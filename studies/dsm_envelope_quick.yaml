@@ -13,7 +13,7 @@ analysis:
 settings:
   symmetry: antisymmetric
   n_speeds: 40
-  n_modes: 16
+  n_modes: 24
 executor:
   kind: local
   workers: 2

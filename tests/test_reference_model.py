@@ -19,7 +19,8 @@ STUDIES = Path(__file__).parents[1] / "studies"
 MODEL = STUDIES / "models" / "dsm_ttail.yaml"
 CALIBRATED = STUDIES / "models" / "dsm_ttail_calibrated.yaml"
 SETTINGS = FlutterSettings(n_modes=12, n_speeds=40)
-ANTISYMMETRIC = FlutterSettings(n_modes=16, n_speeds=60, symmetry="antisymmetric")
+# the envelope's basis: 32 modes (16 leave V_f 10 % low at phi_st = 12 deg, 24 within 1 %)
+ANTISYMMETRIC = FlutterSettings(n_modes=32, n_speeds=60, symmetry="antisymmetric")
 ANGLES = (-1.0, -0.5, 0.0, 0.5, 1.0)
 # What tdesign run studies/dsm_calibration.yaml wrote into dsm_ttail_calibrated.yaml: the
 # mode matched to each target of the study, in the study's order (Tables 2, 1 and 3).
@@ -69,7 +70,7 @@ def test_calibrated_antisymmetric_flutter_speed_is_pinned(calibrated):
     """The envelope's reference point (alpha = phi_st = 0, full linearisation, initial
     geometry): fin bending-torsion flutter near the paper's frequencies."""
     result = flutter_analysis(calibrated, condition_from_degrees(0.0), ANTISYMMETRIC)
-    assert result.flutter_speed == pytest.approx(22.48, rel=2e-3)
+    assert result.flutter_speed == pytest.approx(22.41, rel=2e-3)
     assert 1.1 < result.flutter_frequency_hz < 1.7
     assert result.critical_mode == "bending of fin"
 
