@@ -27,6 +27,7 @@ executor:
   workers: 2
 outputs:
   vg_cases: 3
+  convergence_modes: 48
   reference:
     source: "Influence of angle of attack and stabilizer deflection on T empennage flutter (SibNIA DSM): tunnel up to 45 m/s"
     speed_limit_mps: 45.0

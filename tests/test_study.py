@@ -696,3 +696,44 @@ def test_envelope_comparison_reports_the_deformed_geometry_change():
     assert lines[-1] == ("deformed against initial geometry (full linearisation, 3 points): "
                          "critical speed -5.0 % on average, from -25.0 % (alpha 4, phi_st 0 "
                          "deg) to +10.0 % (alpha -4, phi_st 0 deg)")
+
+
+def test_modal_convergence_check_reruns_the_critical_case_on_more_modes(tmp_path, capsys):
+    """outputs.convergence_modes: the lowest-speed case again on more modes, as a stored case
+    (a second run reuses it); its speed is what flutter_analysis gives on that basis."""
+    import math
+
+    from tdesign.aeroelastic.analysis import (FlutterSettings, condition_from_degrees,
+                                              flutter_analysis)
+    from tdesign.study.model_file import load_model
+
+    analysis = {"kind": "envelope", "alpha_deg": [0.0, 10.0], "phi_st_deg": [0.0],
+                "layout": "grid", "geometry": ["initial"], "linearization": ["full"]}
+    settings = {**QUICK_SETTINGS, "n_modes": 8}
+    path = write_study(tmp_path, analysis, settings=settings,
+                       outputs={"convergence_modes": 14})
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out)]) == 0
+    check = pd.read_csv(out / "modal_convergence.csv").iloc[0]
+    table = pd.read_csv(out / "results.csv")
+    assert check.flutter_speed_mps == pytest.approx(table.flutter_speed_mps.min(), rel=1e-12)
+    model = load_model(MODEL).aeroelastic().with_setting(math.radians(check.phi_st_deg))
+    direct = flutter_analysis(model, condition_from_degrees(check.alpha_deg), FlutterSettings(
+        speed_max=settings.get("speed_max_mps", 60.0), n_speeds=settings.get("n_speeds", 60),
+        n_modes=14))
+    # same search; the case runs with single-threaded BLAS, this call need not
+    assert check.check_speed_mps == pytest.approx(direct.flutter_speed, rel=1e-6)
+    assert check.change_pct == pytest.approx(
+        100 * (check.check_speed_mps / check.flutter_speed_mps - 1), rel=1e-12)
+    assert abs(check.change_pct) > 0.1          # 8 modes are not converged here
+    assert "modal convergence, case" in (out / "report.md").read_text()
+    capsys.readouterr()
+    assert main(["run", str(path), "--out", str(out)]) == 0
+    assert "case " not in capsys.readouterr().err          # nothing recomputed
+    path = write_study(tmp_path, analysis, settings=settings, outputs={"convergence_modes": 8})
+    assert main(["validate", str(path)]) == 2
+    assert "outputs.convergence_modes: expected more modes" in capsys.readouterr().err
+    path = write_study(tmp_path, {"kind": "modes"}, settings=settings,
+                       outputs={"convergence_modes": 14})
+    assert main(["validate", str(path)]) == 2
+    assert "no flutter case to check" in capsys.readouterr().err

@@ -157,6 +157,21 @@ def envelope_comparison(summary: pd.DataFrame, table: pd.DataFrame) -> list[str]
     return lines
 
 
+def _convergence_lines(checks: pd.DataFrame) -> list[str]:
+    lines = []
+    for row in checks.itertuples():
+        where = ", ".join(f"{name.removesuffix('_deg')} {getattr(row, name):g} deg"
+                          for name in ("alpha_deg", "phi_st_deg") if hasattr(row, name))
+        variant = ", ".join(str(getattr(row, name)) for name in ("geometry", "linearization")
+                            if hasattr(row, name))
+        checked = (f"{row.check_speed_mps:.4g} m/s on {row.check_modes} modes "
+                   f"({row.change_pct:+.2f} %)" if pd.notna(row.check_speed_mps)
+                   else f"no flutter on {row.check_modes} modes ({row.check_status})")
+        lines.append(f"modal convergence, case {row.case} ({', '.join(filter(None, (where, variant)))}): "
+                     f"{row.flutter_speed_mps:.4g} m/s on {row.n_modes} modes, {checked}")
+    return lines
+
+
 _OTHER = {"alpha": "phi_st_deg", "phi_st": "alpha_deg"}
 
 
@@ -394,6 +409,8 @@ def write_report(out_dir: str | Path, formats: tuple[str, ...] = ("html", "markd
         lines_summary += _reference_lines(study.get("outputs", {}).get("reference"), flutter)
         if len(summary):
             lines_summary += envelope_comparison(summary, flutter)
+    if (out / "modal_convergence.csv").exists():
+        lines_summary += _convergence_lines(pd.read_csv(out / "modal_convergence.csv"))
     if kind == "calibration" and (out / "calibration_frequencies.csv").exists():
         calibration_lines, calibration_tables = _calibration_section(out, save)
         lines_summary += calibration_lines

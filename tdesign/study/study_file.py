@@ -408,6 +408,9 @@ class OutputsSpec(Strict):
                        "speed")
     reference: PublishedReferenceSpec | None = Field(None, description="published figures "
                                                      "to compare an envelope with")
+    convergence_modes: Count | None = Field(
+        None, description="re-run the case with the lowest flutter speed on this many modes "
+        "(more than settings.n_modes) and report how the critical speed changes")
 
 
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
@@ -493,6 +496,13 @@ def load_study(path: str | Path) -> LoadedStudy:
             raise document.error(f"no control surface named {name!r} in the model (known: "
                                  f"{', '.join(sorted(known)) or 'none'})",
                                  ("analysis", "deflections_deg", name))
+    check = spec.outputs.convergence_modes
+    if check is not None and analysis.kind not in ("flutter", "envelope", "sweep"):
+        raise document.error(f"a {analysis.kind} analysis has no flutter case to check",
+                             ("outputs", "convergence_modes"))
+    if check is not None and check <= spec.settings.n_modes:
+        raise document.error(f"expected more modes than settings.n_modes = "
+                             f"{spec.settings.n_modes}", ("outputs", "convergence_modes"))
     if spec.settings.symmetry != "all" and analysis.kind in ("sizing", "pareto"):
         raise document.error(f"a {analysis.kind} analysis searches flutter of all modes: "
                              "expected `all`", ("settings", "symmetry"))
