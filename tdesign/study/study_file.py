@@ -220,7 +220,8 @@ class CalibrationAnalysisSpec(Strict):
     guided_steps: Annotated[int, Field(ge=0)] = Field(
         0, description="steps of the guided stage before the polish: each frequency target "
         "with a `tuned_by` parameter scales it by (target / computed)^(1 / tuned_power), "
-        "damped; the best design (worst error plus worst content mismatch) is kept")
+        "damped; the best design by the least-squares objective, the start included, is "
+        "kept")
     guided_damping: Annotated[Number, Field(gt=0.0, le=1.0)] = Field(
         0.6, description="fraction of the full step the guided stage takes")
     global_search: GlobalSearchSpec | None = Field(
