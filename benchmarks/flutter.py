@@ -4,7 +4,11 @@ Run: ``python benchmarks/flutter.py``.  Prints the time of one aerodynamic build
 influence matrix and LU, steady solution, coupling and eq. 12 on the modes), of one critical-
 speed search on the initial geometry (goal: under 5 % of the build, since every speed only
 rescales the matrices), and of one deformed-geometry search with the number of static solves it
-needed.  Times are measured in this process; the machine is shared, so read the ratios.
+needed.  Then the reference envelope's analysis: one whole initial-geometry flutter analysis
+(modes, lattice, clearance check, eq. 12, search) of the calibrated T-tail on its converged
+lattice (every panel count times 4) and 32 modes (goal: under 2 s on 2 cores), against a bare
+LU of the same size.  BLAS runs on one thread, as in every study case.  Times are measured in
+this process; the machine is shared, so read the ratios.
 """
 
 from __future__ import annotations
@@ -22,6 +26,7 @@ from tdesign.structure.modes import modal_analysis
 from tdesign.study.model_file import geometry_from_spec, load_model
 
 MODEL = Path(__file__).parents[1] / "studies" / "models" / "dsm_ttail.yaml"
+CALIBRATED = Path(__file__).parents[1] / "studies" / "models" / "dsm_ttail_calibrated.yaml"
 
 
 def refined_model(chordwise: int, spanwise: int):
@@ -80,7 +85,36 @@ def main() -> None:
           f"{deformed_time:8.3f} s   = {deformed_time / build:5.1f} builds, "
           f"{deformed.static_solves} static solves")
     print(f"      {deformed.message}")
+    converged()
+
+
+def converged() -> None:
+    import numpy as np
+    import scipy.linalg
+
+    from tdesign.aeroelastic.analysis import condition_from_degrees
+
+    times = {}
+    for refinement in (1.0, 4.0):
+        model = load_model(CALIBRATED, refinement).aeroelastic().with_setting(math.radians(6.0))
+        settings = FlutterSettings(n_modes=32, n_speeds=60, symmetry="antisymmetric")
+        start = time.perf_counter()
+        result = flutter_analysis(model, condition_from_degrees(0.0), settings)
+        times[refinement] = time.perf_counter() - start
+        panels = linearisation_base(model, FlightCondition(1.0, 1.0, 0.0), "full",
+                                    assemble(model.structure)).state.lattice.n_rings
+        matrix = np.random.default_rng(0).standard_normal((panels, panels))
+        start = time.perf_counter()
+        scipy.linalg.lu_factor(matrix)
+        lu = time.perf_counter() - start
+        print(f"calibrated T-tail x{refinement:g} ({panels} panels), 32 modes, phi_st 6 deg: "
+              f"one flutter analysis {times[refinement]:6.2f} s = {times[refinement] / lu:6.1f}"
+              f" bare LUs of its size (goal < 2 s at x4); {result.message}")
+    print(f"  x4 / x1 time ratio {times[4.0] / times[1.0]:.1f}")
 
 
 if __name__ == "__main__":
-    main()
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1, user_api="blas"):
+        main()

@@ -334,8 +334,10 @@ analysis:
     surface: stabilizer_right
     component: dy_m
     target_m: 0.216
+    method: full   # all FE DOFs: 20 modes left it 4 % stiff (216 vs 225.8 mm)
     fit_by: overall
   guided_steps: 40
   guided_damping: 0.5
 settings:
   n_modes: 20
+  mesh_refinement: 4   # the static target is met on the converged lattice (and all FE DOFs)

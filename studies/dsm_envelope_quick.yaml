@@ -13,7 +13,8 @@ analysis:
 settings:
   symmetry: antisymmetric
   n_speeds: 40
-  n_modes: 24
+  n_modes: 32
+  mesh_refinement: 4   # the converged lattice (README, "The T-junction")
 executor:
   kind: local
   workers: 2

@@ -4,7 +4,8 @@
 # of a 3 x 3 envelope of angle of attack and stabilizer setting.  The baseline model misses
 # it (lowest critical speed about 17.7 m/s at alpha +4, phi_st +6 deg).  Three drivers size on
 # the initial geometry; SLSQP sizes again with the static aeroelastic deformation included,
-# and the report compares the two optima.
+# and the report compares the two optima.  The sizing runs on the model file's lattice; each
+# optimum is checked on refined lattices afterwards (outputs.convergence_mesh).
 name: dsm_sizing
 description: minimum-mass sizing of the reference T-tail, V_f >= 1.05 x 22 m/s over alpha x phi_st
 model: models/dsm_ttail.yaml
@@ -32,3 +33,8 @@ settings:
   n_modes: 16
 executor:
   workers: 2
+outputs:
+  # every optimum at its critical point on the sizing's lattice, twice and four times the
+  # panels (the envelope's converged lattice): does it still clear the requirement?
+  convergence_mesh:
+    refinements: [1, 2, 4]

@@ -13,10 +13,13 @@ import os
 import sys
 from pathlib import Path
 
+from threadpoolctl import threadpool_limits
+
 from . import __version__
 from .errors import InputError, TdesignError
 
 EXIT_OK, EXIT_INPUT, EXIT_ANALYSIS = 0, 2, 3
+LINEARIZATION_CHOICES = ("full", "classical", "corrected", "exact")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -45,6 +48,21 @@ def _count(text: str) -> int:
     return value
 
 
+def _refinement(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and 0.0 < value <= 8.0):
+        raise argparse.ArgumentTypeError(f"expected a factor in (0, 8], got {text!r}")
+    return value
+
+
+def _refine_option(command) -> None:
+    command.add_argument("--refine", type=_refinement, default=1.0, metavar="F",
+                         help="every panel count of the model times F (default 1)")
+
+
 def _finite(text: str) -> float:
     try:
         value = float(text)
@@ -60,7 +78,7 @@ def _cmd_aero(args: argparse.Namespace) -> int:
     from .aero.flight import FlightCondition
     from .study.model_file import load_model
 
-    model = load_model(args.model)
+    model = load_model(args.model, args.refine)
     condition = FlightCondition(
         speed=args.speed, density=args.density, alpha=math.radians(args.alpha_deg),
         beta=math.radians(args.beta_deg),
@@ -131,12 +149,12 @@ def _matrix_text(name: str, matrix, labels) -> list[str]:
 
 def _cmd_gaf(args: argparse.Namespace) -> int:
     from .aero.flight import FlightCondition
-    from .coupling.generalized import physical_aero_matrices
+    from .coupling.generalized import GeneralizedForces, linearisation_base
     from .structure.assembly import assemble
     from .structure.modes import modal_analysis
     from .study.model_file import load_model
 
-    loaded = load_model(args.model)
+    loaded = load_model(args.model, args.refine)
     model = loaded.aeroelastic().with_setting(math.radians(args.phi_st_deg))
     condition = FlightCondition(1.0, 1.0, math.radians(args.alpha_deg),
                                 math.radians(args.beta_deg),
@@ -144,8 +162,12 @@ def _cmd_gaf(args: argparse.Namespace) -> int:
     assembly = assemble(model.structure)
     modes = modal_analysis(assembly, args.modes)
     modes.check_restrained()
-    generalized = physical_aero_matrices(model, condition, args.linearization,
-                                         assembly).project(modes.shapes)
+    # on the modes directly: the exact linearisation differentiates per column
+    base = linearisation_base(model, condition, args.linearization, assembly)
+    cq, cqdot = base.linearise(modes.shapes)
+    generalized = GeneralizedForces(C0=base.steady_force(modes.shapes), Cq=cq, Cqdot=cqdot,
+                                    linearization=args.linearization,
+                                    condition=base.condition)
     labels = [f"{i + 1} {label.symmetry[:4]} {label.description}"
               for i, label in enumerate(modes.labels)]
     if args.json:
@@ -173,7 +195,7 @@ def _aeroelastic_inputs(args: argparse.Namespace):
     from .aeroelastic.analysis import condition_from_degrees
     from .study.model_file import load_model
 
-    loaded = load_model(args.model)
+    loaded = load_model(args.model, args.refine)
     model = loaded.aeroelastic().with_setting(math.radians(args.phi_st_deg))
     condition = condition_from_degrees(args.alpha_deg, args.beta_deg, dict(args.deflection),
                                        getattr(args, "speed", 1.0), args.density)
@@ -337,6 +359,7 @@ def build_parser() -> argparse.ArgumentParser:
                       metavar="NAME=DEG", help="control deflection, repeatable")
     aero.add_argument("--strips", metavar="CSV", help="write the spanwise loads to CSV")
     aero.add_argument("--json", action="store_true", help="print one JSON object")
+    _refine_option(aero)
     aero.set_defaults(handler=_cmd_aero)
 
     modes = commands.add_parser("modes", help="natural modes and mass breakdown of a model")
@@ -352,10 +375,13 @@ def build_parser() -> argparse.ArgumentParser:
     gaf.add_argument("--phi-st-deg", type=_finite, default=0.0, help="stabilizer setting (deg)")
     gaf.add_argument("--deflection", type=_deflection, action="append", default=[],
                      metavar="NAME=DEG", help="control deflection, repeatable")
-    gaf.add_argument("--linearization", choices=("full", "classical"), default="full",
-                     help="the paper's (full, default) or the classical small-angle one")
+    gaf.add_argument("--linearization", choices=LINEARIZATION_CHOICES, default="full",
+                     help="the paper's eq. 12 (full, default), the classical small-angle one, "
+                     "eq. 12 corrected for the rotation of the steady induced velocity, or "
+                     "the exact derivative of the nonlinear steady forces")
     gaf.add_argument("--modes", type=_count, default=8, help="number of modes (default 8)")
     gaf.add_argument("--json", action="store_true", help="print one JSON object")
+    _refine_option(gaf)
     gaf.set_defaults(handler=_cmd_gaf)
 
     def aeroelastic_options(command):
@@ -369,12 +395,14 @@ def build_parser() -> argparse.ArgumentParser:
         command.add_argument("--density", type=_finite, default=1.225, help="kg/m^3")
         command.add_argument("--out", help="folder for tables and figures")
         command.add_argument("--json", action="store_true", help="print one JSON object")
+        _refine_option(command)
 
     flutter = commands.add_parser("flutter", help="critical flutter speed (eq. 18-19)")
     aeroelastic_options(flutter)
     flutter.add_argument("--deformed", action="store_true",
                          help="linearise about the static equilibrium at every speed")
-    flutter.add_argument("--linearization", choices=("full", "classical"), default="full")
+    flutter.add_argument("--linearization", choices=LINEARIZATION_CHOICES, default="full",
+                         help="full (eq. 12, default), classical, corrected or exact")
     flutter.add_argument("--speed-max", type=_finite, default=60.0, help="m/s (default 60)")
     flutter.add_argument("--speeds", type=_count, default=60, help="sweep points (60)")
     flutter.add_argument("--modes", type=_count, default=16, help="modes (default 16)")
@@ -418,7 +446,10 @@ def main(argv: list[str] | None = None) -> int:
     except SystemExit as exit_request:   # argparse: --help, --version or a usage error
         return int(exit_request.code or 0)
     try:
-        return args.handler(args)
+        # one BLAS thread, as in every study case: the small dense systems of an analysis are
+        # many times slower with an oversubscribed BLAS on a small machine
+        with threadpool_limits(limits=1, user_api="blas"):
+            return args.handler(args)
     except BrokenPipeError:   # output piped into `head` and the like: not an error
         sys.stdout = open(os.devnull, "w")
         return EXIT_OK

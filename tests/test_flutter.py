@@ -193,3 +193,58 @@ def test_no_flutter_in_range_is_a_result(typical_wing):
     result = flutter_analysis(model, condition_from_degrees(0.0),
                               FlutterSettings(speed_max=8.0, n_speeds=10, n_modes=2))
     assert result.flutter_speed is None and "no flutter up to 8" in result.message
+
+
+def _two_dof_problem():
+    """The closed-form two-DOF section with a little structural damping: (omega, cq, V_F)."""
+    m, s_theta, inertia = 5.0, 0.6, 0.12
+    k_h, k_theta, e, lift_per_q = 9000.0, 700.0, 0.04, 25.0
+    omega, phi = _modal(np.array([[m, s_theta], [s_theta, inertia]]), np.diag([k_h, k_theta]))
+    cq_unit = 0.5 * phi.T @ (lift_per_q * np.array([[0.0, -1.0], [0.0, e]])) @ phi
+    q_flutter, _ = typical_section_steady_flutter(m, s_theta, inertia, k_h, k_theta, e,
+                                                  lift_per_q)
+    return omega, cq_unit, math.sqrt(2 * q_flutter / RHO)
+
+
+def test_a_sweep_unstable_from_its_first_speed_reports_the_true_onset():
+    omega, cq_unit, speed = _two_dof_problem()
+
+    def aero_at(u):
+        return RHO * u**2 * cq_unit, np.zeros((2, 2))
+
+    # the issue's case: 5 speeds up to 5 V_F, the first already above the onset
+    grid = np.linspace(1.2 * speed, 5.0 * speed, 5)
+    result = flutter_search(omega, 0.0, aero_at, grid, tolerance=1e-8)
+    assert result.flutter_speed == pytest.approx(speed, rel=1e-6)
+    assert "below the first speed of the sweep" in result.message
+
+
+def test_a_root_unstable_without_air_is_reported_as_such():
+    omega, cq_unit, _ = _two_dof_problem()
+    result = flutter_search(omega, -0.02, lambda u: (RHO * u**2 * cq_unit, np.zeros((2, 2))),
+                            np.linspace(1.0, 10.0, 5))
+    assert result.flutter_speed == 0.0
+    assert result.message.startswith("unstable from zero speed")
+
+
+def test_the_reported_flutter_speed_is_never_above_the_onset():
+    """Property: whatever the sweep (first speed, count, limit), the reported speed is the
+    onset of a dense reference sweep, never above it."""
+    from hypothesis import given, settings, strategies as st
+
+    omega, cq_unit, speed = _two_dof_problem()
+
+    def aero_at(u):
+        return RHO * u**2 * cq_unit, np.zeros((2, 2))
+
+    @settings(max_examples=40, deadline=None)
+    @given(first=st.floats(0.05, 4.0), count=st.integers(2, 40), top=st.floats(1.05, 8.0))
+    def check(first, count, top):
+        low, high = first * speed, max(first, 1.0) * top * speed
+        result = flutter_search(omega, 0.0, aero_at, np.linspace(low, high, count),
+                                tolerance=1e-8)
+        assert result.flutter_speed is not None
+        assert result.flutter_speed <= speed * (1 + 1e-6)
+        assert result.flutter_speed == pytest.approx(speed, rel=1e-6)
+
+    check()

@@ -10,7 +10,8 @@ import pytest
 
 from tdesign.aero.flight import FlightCondition
 from tdesign.aero.steady import aerodynamic_system, velocities_at_segments
-from tdesign.coupling.generalized import physical_aero_matrices
+from tdesign.aero.lattice import build_lattice
+from tdesign.coupling.generalized import linearisation_base, physical_aero_matrices
 from tdesign.coupling.model import AeroelasticModel
 from tdesign.geometry.rotation import rotation_vector_matrix
 from tdesign.structure.assembly import assemble
@@ -241,20 +242,17 @@ def test_speed_and_density_scaling_is_exact(wing):
     np.testing.assert_allclose(cq, 0.8 * 37.0**2 * matrices.project(modes.shapes).Cq)
 
 
-def _nonlinear_difference(model, condition, n_modes):
-    """Relative (Frobenius) gap between eq. 12's Cq and the derivative of the steady forces
-    with the lattice rebuilt on the displaced geometry (influence coefficients not frozen)."""
+def _nonlinear_derivative(model, condition, modes, assembly):
+    """Cq by hand: central differences of the steady forces with the lattice rebuilt on the
+    displaced geometry (influence coefficients not frozen), modes at the reference points."""
     from tdesign.aero.steady import solve_steady
-    assembly = assemble(model.structure)
-    modes = modal_analysis(assembly, n_modes)
     matrices = physical_aero_matrices(model, condition, "full", assembly)
-    cq = matrices.project(modes.shapes).Cq
     n_dof = assembly.mass.shape[0]
     shapes_at_r = _at_points(matrices.coupling.segments.displacement_matrix(n_dof), modes.shapes)
     base = matrices.state.lattice
     epsilon = 1e-4
-    derivative = np.zeros_like(cq)
-    for m in range(n_modes):
+    derivative = np.zeros((modes.shapes.shape[1],) * 2)
+    for m in range(modes.shapes.shape[1]):
         values = []
         for sign in (1.0, -1.0):
             lattice = matrices.coupling.deformed_lattice(base, assembly,
@@ -262,22 +260,89 @@ def _nonlinear_difference(model, condition, n_modes):
             state = solve_steady(aerodynamic_system(lattice), matrices.condition)
             values.append(np.einsum("skn,sk->n", shapes_at_r, state.segment_forces))
         derivative[:, m] = (values[0] - values[1]) / (2 * epsilon)
-    return np.linalg.norm(derivative - cq) / np.linalg.norm(cq)
+    return derivative
+
+
+def _gap(model, condition, n_modes, linearization="full"):
+    """Relative (Frobenius) gap between a linearisation's Cq and the exact one."""
+    assembly = assemble(model.structure)
+    modes = modal_analysis(assembly, n_modes)
+    exact = linearisation_base(model, condition, "exact", assembly).linearise(modes.shapes)[0]
+    cq = linearisation_base(model, condition, linearization, assembly).linearise(
+        modes.shapes)[0]
+    return np.linalg.norm(cq - exact) / np.linalg.norm(exact)
+
+
+def test_exact_linearisation_is_the_derivative_of_the_nonlinear_forces(ttail):
+    model, assembly, modes = ttail
+    condition = FlightCondition(1, 1, math.radians(4.0), math.radians(2.0))
+    base = linearisation_base(model, condition, "exact", assembly)
+    exact = base.exact_stiffness(modes.shapes)
+    scale = np.linalg.norm(exact)
+    # independent of the step (truncation and round-off both below 1e-6) ...
+    for step in (3e-6, 3e-5):
+        assert np.linalg.norm(base.exact_stiffness(modes.shapes, step) - exact) < 1e-6 * scale
+    # ... and the same as the derivative taken by hand
+    by_hand = _nonlinear_derivative(model, condition, modes, assembly)
+    assert np.linalg.norm(by_hand - exact) < 1e-5 * scale
+    # its damping part is eq. 12's (velocities act on the base geometry)
+    full = linearisation_base(model, condition, "full", assembly).linearise(modes.shapes)
+    np.testing.assert_allclose(base.linearise(modes.shapes)[1], full[1], rtol=1e-12)
+
+
+def test_corrected_eq12_is_exact_for_a_rigid_rotation_with_the_wake(ttail):
+    """Eq. 12 freezes the steady induced velocity in space; under a rigid rotation of a loaded
+    lattice it turns with the lattice, ``rho G0 (phi x V_ind) x L``.  With that term and the
+    wake turned along, the derivative is exact; eq. 12 alone is not."""
+    from tdesign.aero.steady import solve_steady
+    from tdesign.geometry.rotation import rotation_matrix
+    model, assembly, _ = ttail
+    condition = FlightCondition(1, 1, math.radians(4.0))
+    positions = assembly.positions
+    rotations = []
+    for axis in np.eye(3):
+        motion = np.zeros((positions.shape[0], 6))
+        motion[:, :3] = np.cross(axis, positions - positions[0])
+        motion[:, 3:] = axis
+        rotations.append(motion.ravel())
+    rotations = np.array(rotations).T
+    base = linearisation_base(model, condition, "full", assembly)
+    moving = base.coupling.segments.displacement_matrix(base.n_dof) @ rotations
+    turned = np.zeros((3, 3))
+    h = 1e-5
+    for k in range(3):
+        forces = []
+        for sign in (1.0, -1.0):
+            lattice = base.rebuild(sign * h * rotations[:, k])
+            wake = rotation_matrix(np.eye(3)[k], sign * h) @ lattice.wake_direction
+            lattice = build_lattice(lattice.mesh, wake, lattice.core_fraction,
+                                    lattice.segment_twins)
+            state = solve_steady(aerodynamic_system(lattice), base.condition)
+            forces.append(moving.T @ state.segment_forces.reshape(-1))
+        turned[:, k] = (forces[0] - forces[1]) / (2 * h)
+    corrected = linearisation_base(model, condition, "corrected", assembly).linearise(
+        rotations)[0]
+    eq12 = base.linearise(rotations)[0]
+    scale = np.abs(turned).max()
+    assert np.abs(corrected - turned).max() < 1e-6 * scale
+    assert np.abs(eq12 - turned).max() > 1e-3 * scale
 
 
 def test_what_eq12_leaves_out_measured_bounds(wing, ttail):
-    # Measured (see README): isolated wing 2.2 % whatever the load (strip-rigid links against
-    # corners shared by neighbouring strips); T-tail 1.2 % nearly unloaded and 16 % at
-    # alpha = 5 deg, 12 % at phi_st = 8 deg (the fin-stabilizer junction, whose two sides move
-    # with different nodes).  The bounds keep those figures from growing unnoticed.
+    # Measured (see README): isolated wing 0.7 % whatever the load; T-tail 1.5 % nearly
+    # unloaded, 2.5 % at alpha = 5 deg and 4.6 % at phi_st = 8 deg.  (With nearest-node links
+    # the deformed lattice and eq. 12's point motions disagreed and these were 2.2, 1.2, 16
+    # and 12 %.)  The bounds keep the figures from growing unnoticed.
     wing_model = wing[0]
     for alpha_deg in (0.5, 5.0):
-        gap = _nonlinear_difference(wing_model, FlightCondition(1, 1, math.radians(alpha_deg)), 6)
-        assert 0.005 < gap < 0.03
+        gap = _gap(wing_model, FlightCondition(1, 1, math.radians(alpha_deg)), 6)
+        assert 0.002 < gap < 0.015
     level = ttail[0].with_setting(0.0)
-    assert _nonlinear_difference(level, FlightCondition(1, 1, math.radians(0.5)), 8) < 0.02
-    loaded = _nonlinear_difference(level, FlightCondition(1, 1, math.radians(5.0)), 8)
-    assert 0.03 < loaded < 0.20
+    assert _gap(level, FlightCondition(1, 1, math.radians(0.5)), 8) < 0.03
+    loaded = _gap(level, FlightCondition(1, 1, math.radians(5.0)), 8)
+    assert 0.01 < loaded < 0.05
+    turned = _gap(ttail[0].with_setting(math.radians(8.0)), FlightCondition(1, 1, 0.0), 8)
+    assert 0.02 < turned < 0.08
 
 
 def test_coincident_edge_filaments_are_twins_and_change_nothing_at_rest():

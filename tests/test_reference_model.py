@@ -24,8 +24,11 @@ ANTISYMMETRIC = FlutterSettings(n_modes=32, n_speeds=60, symmetry="antisymmetric
 ANGLES = (-1.0, -0.5, 0.0, 0.5, 1.0)
 # What tdesign run studies/dsm_calibration.yaml wrote into dsm_ttail_calibrated.yaml: the
 # mode matched to each target of the study, in the study's order (Tables 2, 1 and 3).
-CALIBRATED_HZ = (0.9245, 1.460, 3.069, 7.448, 8.912, 12.22,
-                 1.821, 2.615, 4.512, 10.37, 11.18, 11.97, 10.19, 19.19, 18.42)
+CALIBRATED_HZ = (0.9250, 1.458, 3.070, 7.443, 8.907, 12.21,
+                 1.827, 2.620, 4.517, 10.37, 11.19, 11.96, 10.19, 19.21, 18.43)
+# the envelope's lattice: every panel count of the model file times four (converged: see
+# tests/test_junction.py and README, "The T-junction")
+ENVELOPE_REFINEMENT = 4.0
 
 
 @pytest.fixture(scope="module")
@@ -52,25 +55,33 @@ def test_calibrated_model_meets_the_published_frequencies_in_order_and_descripti
         assert [f for _, f in sorted(listed)] == sorted(f for _, f in listed), symmetry
 
 
-def test_calibrated_model_bends_216_mm_at_12_deg_setting(calibrated):
-    from tdesign.aeroelastic.static import static_equilibrium
-    from tdesign.structure.assembly import assemble
-    from tdesign.structure.modes import modal_analysis
+@pytest.fixture(scope="module")
+def converged():
+    """The calibrated model on the envelope's lattice."""
+    return load_model(CALIBRATED, ENVELOPE_REFINEMENT).aeroelastic()
 
-    at = calibrated.with_setting(math.radians(12.0))
-    result = static_equilibrium(at, condition_from_degrees(0.0, speed=25.5),
-                                modal_analysis(assemble(at.structure), 20))
+
+def test_calibrated_model_bends_216_mm_at_12_deg_setting(converged):
+    """Met on the converged static solution: all FE DOFs (20 modes leave it 4 % stiff) and
+    the envelope's lattice."""
+    from tdesign.aeroelastic.static import static_equilibrium_full
+    from tdesign.structure.assembly import assemble
+
+    at = converged.with_setting(math.radians(12.0))
+    result = static_equilibrium_full(at, condition_from_degrees(0.0, speed=25.5),
+                                     assemble(at.structure))
     assert result.converged
     tip = result.tip_displacements().set_index("surface").loc["stabilizer_right", "dy_m"]
     assert tip == pytest.approx(0.216, rel=0.15)       # the issue's tolerance on the paper
     assert tip == pytest.approx(0.216, rel=0.01)       # what the calibration reached
 
 
-def test_calibrated_antisymmetric_flutter_speed_is_pinned(calibrated):
+def test_calibrated_antisymmetric_flutter_speed_is_pinned(converged):
     """The envelope's reference point (alpha = phi_st = 0, full linearisation, initial
-    geometry): fin bending-torsion flutter near the paper's frequencies."""
-    result = flutter_analysis(calibrated, condition_from_degrees(0.0), ANTISYMMETRIC)
-    assert result.flutter_speed == pytest.approx(22.41, rel=2e-3)
+    geometry, the envelope's lattice): fin bending-torsion flutter near the paper's
+    frequencies."""
+    result = flutter_analysis(converged, condition_from_degrees(0.0), ANTISYMMETRIC)
+    assert result.flutter_speed == pytest.approx(23.548, rel=2e-3)
     assert 1.1 < result.flutter_frequency_hz < 1.7
     assert result.critical_mode == "bending of fin"
 

@@ -114,9 +114,10 @@ def test_flutter_speed_and_mass_gradients_match_central_differences():
 def test_deformed_geometry_gradient_includes_the_change_of_the_static_deformation():
     """Matched-point speed on the deformed geometry: the gradient with the equilibrium's
     sensitivity agrees with central differences of the whole matched solve (which carries the
-    static iteration's 1e-4 tolerance, hence the looser bound); holding the equilibrium fixed
-    would get the stabilizer spar's effect wrong in sign, because a stiffer stabilizer deflects
-    less under load."""
+    static iteration's 1e-4 tolerance, hence the looser bound).  The stabilizer spar acts on the
+    deformed geometry mostly through the deformation (a stiffer stabilizer deflects less under
+    load): its gradient there is many times its initial-geometry one (measured: 62 against
+    4.5 m/s per unit)."""
     problem = dsm_problem(variables=VARIABLES[1:3], points=((4.0, 6.0),), deformed=True)
     x0 = problem.initial
     base = problem.evaluate(x0)
@@ -129,7 +130,7 @@ def test_deformed_geometry_gradient_includes_the_change_of_the_static_deformatio
         down[i] -= h
         numeric = (problem.evaluate(up).speeds[0] - problem.evaluate(down).speeds[0]) / (2 * h)
         assert base.speed_gradients[0, i] == pytest.approx(numeric, rel=0.03), problem.names[i]
-    assert np.sign(base.speed_gradients[0, 1]) != np.sign(initial.speed_gradients[0, 1])
+    assert abs(base.speed_gradients[0, 1]) > 5.0 * abs(initial.speed_gradients[0, 1])
 
 
 def test_divergence_speed_gradient_matches_central_differences():
@@ -321,3 +322,32 @@ def test_bad_sizing_input_is_one_line_naming_the_field(change, field, tmp_path, 
     assert main(["validate", str(path)]) == 2
     error = capsys.readouterr().err.strip().splitlines()
     assert len(error) == 1 and str(path) in error[0] and field in error[0], error
+
+
+def test_sizing_optimum_is_checked_on_refined_lattices(tmp_path):
+    """``outputs.convergence_mesh`` on a sizing study: the optimum at its critical point
+    through the flutter analysis on each lattice; on the study's own lattice it is the
+    sizing's speed, and the margin on the refined ones is reported with a Richardson
+    estimate."""
+    import pandas as pd
+
+    path = sizing_study(tmp_path, alpha_deg=[4.0])
+    study = yaml.safe_load(path.read_text())
+    study["outputs"] = {"convergence_mesh": {"refinements": [1, 2, 3]}}
+    path.write_text(yaml.safe_dump(study))
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out)]) == 0
+    table = pd.read_csv(out / "sizing_mesh_convergence.csv")
+    meshes = table[table.kind == "refinement"].set_index("refinement")
+    assert list(meshes.index) == [1.0, 2.0, 3.0]
+    own = meshes.loc[1.0]
+    assert own.flutter_speed_mps == pytest.approx(own.sizing_speed_mps, rel=2e-3)
+    assert own.meets
+    assert meshes.panels.is_monotonic_increasing
+    richardson = table[table.kind == "richardson"].iloc[0]
+    if pd.notna(richardson.flutter_speed_mps):
+        assert richardson.observed_order > 0
+    report = (out / "report.md").read_text()
+    assert "mesh convergence of the slsqp_initial optimum at its critical point" in report
+    # a second run computes nothing
+    assert main(["run", str(path), "--out", str(out)]) == 0

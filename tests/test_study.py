@@ -57,6 +57,10 @@ def coarse_copy(study_path: Path, directory: Path) -> Path:
         analysis.update(max_evaluations=2, n_modes=12)
         if analysis.get("global_search"):
             analysis["global_search"].update(generations=1, population=1)
+    study["settings"]["mesh_refinement"] = 1.0      # the model file's own lattice
+    mesh = (study.get("outputs") or {}).get("convergence_mesh")
+    if mesh:                                          # the checks on two coarse lattices
+        mesh["refinements"] = [1.0, 2.0]
     if analysis.get("kind") == "sizing":      # one quick driver, the variables as written
         analysis.update(drivers=analysis["drivers"][:1], deformed_drivers=[],
                         max_iterations=8, basis_updates=1, n_speeds=12)
@@ -524,7 +528,8 @@ def test_the_static_target_sets_the_overall_scale_that_frequencies_cannot_see(tm
                                 "actuator_stiffness_nmprad", "min": 5.0, "max": 200.0},
                        {"name": "overall", "scale": overall_scale(), "min": 0.2, "max": 5.0}],
         "static": {"speed_mps": 25.5, "phi_st_deg": 12.0, "surface": "stabilizer_right",
-                   "component": "dy_m", "target_m": 0.08, "fit_by": "overall"}},
+                   "component": "dy_m", "target_m": 0.08, "method": "modal",
+                   "fit_by": "overall"}},
         "settings": {"n_modes": 12}}
     path = tmp_path / "calibration.yaml"
     path.write_text(yaml.safe_dump(study, sort_keys=False))
@@ -737,3 +742,16 @@ def test_modal_convergence_check_reruns_the_critical_case_on_more_modes(tmp_path
                        outputs={"convergence_modes": 14})
     assert main(["validate", str(path)]) == 2
     assert "no flutter case to check" in capsys.readouterr().err
+
+
+def test_richardson_estimate_recovers_a_known_limit_and_order():
+    from tdesign.study.convergence import richardson
+
+    for order in (1.0, 2.0, 1.5):
+        refinements = (1.0, 2.0, 3.0, 4.0)
+        values = [10.0 + 3.0 / r**order for r in refinements]
+        limit, observed = richardson(refinements, values)
+        assert limit == pytest.approx(10.0, rel=1e-10)
+        assert observed == pytest.approx(order, rel=1e-8)
+    # oscillating changes: no asymptotic range, no estimate
+    assert richardson((1, 2, 3), (10.0, 11.0, 10.5)) == (None, None)

@@ -28,8 +28,8 @@ surfaces:
     sections:
       - leading_edge_m: [0.0, 0.0, 0.0]
         chord_m: 1.0
-      - leading_edge_m: [-0.7002, 1.0, 0.0]   # tan(35 deg) * 1.0 m
-        chord_m: 0.6
+      - leading_edge_m: [-0.75, 1.0, 0.0]   # the stabilizer's root chord: the junction's edges coincide at zero setting
+        chord_m: 0.55
     panels: {chordwise: 6, spanwise: 10, spanwise_spacing: uniform}
     controls:
       - {name: rudder, hinge_chord_fraction: 0.7, span_start: 0.1, span_end: 0.9}
@@ -42,11 +42,19 @@ surfaces:
         chord_m: 0.2475
     panels: {chordwise: 6, spanwise: 10, spanwise_spacing: uniform}
     controls:
-      - {name: elevator, hinge_chord_fraction: 0.7, span_start: 0.0, span_end: 1.0}
+      - {name: elevator, hinge_chord_fraction: 0.7, span_start: 0.05, span_end: 1.0}   # starts outboard of the fin fairing
     setting:
       pivot_m: [-0.94, 1.0, 0.0]   # the fin-tip spar node: phi_st turns the stabilizer about 0z
       axis: [0.0, 0.0, 1.0]
       angle_deg: 0.0
+junctions:
+# The fin's tip follows the stabilizer's root chord at every setting (the fairing): the
+# lattice stays watertight as the stabilizer turns (README, "The T-junction").
+- surface: fin
+  edge: tip
+  meets: stabilizer
+  meets_edge: root
+  fairing_span_fraction: 0.1
 structure:
   materials:
     aluminium: {youngs_modulus_pa: 7.0e10, shear_modulus_pa: 2.65e10, density_kgpm3: 2700.0}

@@ -9,6 +9,7 @@ import pandas as pd
 
 from ..geometry.mesh import default_reference, mesh_geometry
 from ..geometry.surface import Geometry, ReferenceValues
+from .clearance import check_clearance
 from .flight import FlightCondition, wind_axes
 from .lattice import DEFAULT_CORE_FRACTION, VortexLattice, build_lattice
 from .steady import SteadyState, aerodynamic_system, solve_steady, trefftz_drag
@@ -139,11 +140,29 @@ def reference_twins(geometry: Geometry) -> np.ndarray:
     return build_lattice(mesh_geometry(level), np.array([-1.0, 0.0, 0.0])).segment_twins
 
 
+def check_geometry_clearance(geometry: Geometry) -> None:
+    """Raise :class:`GeometryError` if surfaces of ``geometry`` (at its settings, without
+    deflections) intersect or pass too close (see :mod:`tdesign.aero.clearance`)."""
+    check_clearance(build_lattice(mesh_geometry(geometry), np.array([-1.0, 0.0, 0.0]),
+                                  DEFAULT_CORE_FRACTION, reference_twins(geometry)))
+
+
 def steady_lattice(geometry: Geometry, condition: FlightCondition,
                    core_fraction: float = DEFAULT_CORE_FRACTION) -> VortexLattice:
-    """The lattice of ``geometry`` for ``condition``: deflections applied, wake along V_inf."""
-    mesh = mesh_geometry(geometry).deflected(condition.deflections)
-    return build_lattice(mesh, condition.freestream, core_fraction, reference_twins(geometry))
+    """The lattice of ``geometry`` for ``condition``: deflections applied, wake along V_inf.
+
+    The surfaces at their settings are checked for clearance first (a :class:`GeometryError`
+    names the surfaces and the place); control deflections are not part of the check: a
+    junction follows the setting, not a deflected control.
+    """
+    mesh = mesh_geometry(geometry)
+    twins = reference_twins(geometry)
+    plain = build_lattice(mesh, condition.freestream, core_fraction, twins)
+    check_clearance(plain)
+    if not any(condition.deflections.values()):
+        return plain
+    return build_lattice(mesh.deflected(condition.deflections), condition.freestream,
+                         core_fraction, twins)
 
 
 def steady_analysis(geometry: Geometry, condition: FlightCondition,

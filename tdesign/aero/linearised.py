@@ -19,6 +19,13 @@ the steady forces with the influence coefficients frozen (which the tests check)
 ``classical`` is the traditional small-angle linearisation of refs. 2-4 on the same code path:
 the perturbation problem sees the freestream along -x (alpha = beta = 0, wake along -x) and no
 steady loading: ``W0 -> V_inf`` and the ``Gamma0`` terms vanish, so no induced-drag work.
+
+``corrected`` is eq. (12) plus the rotation of the steady induced velocity with the surface,
+``rho Gamma0 (phi x V_ind(G0)) x L``: the frozen influence coefficients keep ``V_ind`` fixed in
+space, so eq. (12) alone is not invariant under a rigid rotation of a loaded lattice; with the
+term a rigid rotation is exact.  ``exact`` differentiates the nonlinear steady forces with the
+lattice rebuilt on the displaced geometry (``tdesign.coupling.generalized``); here it stands for
+its damping part, which is eq. (12)'s (velocities act on the base geometry).
 """
 
 from __future__ import annotations
@@ -30,8 +37,8 @@ import numpy as np
 
 from .steady import AerodynamicSystem, SteadyState, velocities_at_segments_blocked
 
-Linearization = Literal["full", "classical"]
-LINEARIZATIONS = ("full", "classical")
+Linearization = Literal["full", "classical", "corrected", "exact"]
+LINEARIZATIONS = ("full", "classical", "corrected", "exact")
 
 
 @dataclass(frozen=True)
@@ -71,7 +78,8 @@ def linearised_forces(system: AerodynamicSystem, state: SteadyState,
     collocation_rotation, collocation_velocity : (N, 3, m) rotation vector [rad] per unit
         amplitude and velocity [m/s] per unit rate at the collocation points.
     segment_rotation, segment_velocity : (S, 3, m) the same at filament centres.
-    linearization : ``full`` (the paper's) or ``classical``.
+    linearization : ``full`` (the paper's), ``classical``, ``corrected`` (with the rotation
+        of the steady induced velocity) or ``exact`` (here: as ``full``).
     """
     lattice = system.lattice
     density = state.condition.density
@@ -94,7 +102,7 @@ def linearised_forces(system: AerodynamicSystem, state: SteadyState,
     local_cross_l = np.cross(local, vectors)             # (S, 3)
     stiffness = density * local_cross_l[:, :, None] * gamma_phi[:, None, :]
     damping = density * local_cross_l[:, :, None] * gamma_vel[:, None, :]
-    if linearization == "full":
+    if linearization != "classical":
         gamma0 = state.segment_gamma[:, None, None]
         m = g_phi.shape[1]
         # one pass of the blocked operator serves both sets of circulations
@@ -105,4 +113,8 @@ def linearised_forces(system: AerodynamicSystem, state: SteadyState,
         stiffness = stiffness + density * gamma0 * (_cross(v_phi, vectors)
                                                     + _cross(local, rotated))
         damping = damping + density * gamma0 * _cross(v_vel - segment_velocity, vectors)
+        if linearization == "corrected":
+            induced = local - freestream                                # V_ind(G0), (S, 3)
+            stiffness = stiffness + density * gamma0 * _cross(_cross(segment_rotation, induced),
+                                                              vectors)
     return LinearisedForces(stiffness=stiffness, damping=damping)

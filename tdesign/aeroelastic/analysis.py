@@ -35,7 +35,9 @@ class FlutterSettings:
     n_modes : modes in the modal basis.
     damping : structural damping ratio zeta of every mode.
     density : air density [kg/m^3].
-    linearization : ``full`` or ``classical``.
+    linearization : ``full`` (eq. 12, the paper's), ``classical``, ``corrected`` (eq. 12 with
+        the rotation of the steady induced velocity) or ``exact`` (the derivative of the
+        nonlinear steady forces, by central differences on the modes).
     deformed : linearise about the static equilibrium at each speed (paper Fig. 6).
     tolerance : relative tolerance of the critical speed.
     symmetry : ``all``, or ``antisymmetric`` / ``symmetric``: flutter of the modes of that
@@ -152,8 +154,12 @@ def flutter_analysis(model: AeroelasticModel, condition: FlightCondition,
                 coefficients[speed] = linearisation_base(
                     model, condition, "classical", modes.assembly, equilibrium.lattice,
                     equilibrium.base.coupling).linearise(modes.shapes)
-            else:   # the equilibrium was linearised on the modes already
+            elif settings.linearization == "full":   # the equilibrium's own linearisation
                 coefficients[speed] = equilibrium.coefficients
+            else:   # corrected or exact, about the equilibrium's geometry
+                coefficients[speed] = replace(
+                    equilibrium.base, linearization=settings.linearization).linearise(
+                    modes.shapes)
         cq_unit, cqdot_unit = coefficients[speed]
         return rho * speed**2 * cq_unit[block], rho * speed * cqdot_unit[block]
 

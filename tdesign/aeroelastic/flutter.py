@@ -139,6 +139,37 @@ class FlutterResult:
                 "message": self.message, **self.extra}
 
 
+def _unstable(values: np.ndarray) -> bool:
+    """Any root, oscillatory or real, in the right half-plane (beyond round-off)."""
+    return bool(np.any(values.real - 1e-9 * np.abs(values) > 0.0))
+
+
+def _from_stable(speeds: np.ndarray, omega: np.ndarray, zeta: np.ndarray,
+                 aero_at: AeroAt) -> np.ndarray:
+    """``speeds`` with a grid below them if the system is already unstable at the first:
+    halving towards zero (where the aerodynamic forces vanish) finds a stable speed, and eight
+    speeds from it lead into the sweep, so the onset is bracketed and refined like any other
+    and never reported at the first speed of a sweep that started above it.  Unchanged if no
+    speed down to 1e-9 of the first is stable: the system is unstable without air."""
+    first = float(speeds[0])
+    try:
+        cq, cqdot = aero_at(first)
+        if not _unstable(root_values(omega, zeta, cq, cqdot)):
+            return speeds
+    except StaticDivergence:
+        pass
+    stable = first
+    for _ in range(30):
+        stable *= 0.5
+        try:
+            cq, cqdot = aero_at(stable)
+        except StaticDivergence:
+            continue
+        if not _unstable(root_values(omega, zeta, cq, cqdot)):
+            return np.concatenate([np.linspace(stable, first, 9)[:-1], speeds])
+    return speeds
+
+
 def flutter_search(omega: np.ndarray, zeta: np.ndarray | float, aero_at: AeroAt,
                    speeds: np.ndarray, labels: list[str] | None = None,
                    tolerance: float = 1e-4, minimum_frequency_hz: float = 1e-3,
@@ -160,6 +191,8 @@ def flutter_search(omega: np.ndarray, zeta: np.ndarray | float, aero_at: AeroAt,
     zeta = np.broadcast_to(np.asarray(zeta, dtype=float), (n,)).copy()
     labels = labels or [f"mode {i + 1}" for i in range(n)]
     omega_min = 2.0 * np.pi * minimum_frequency_hz
+    requested_first = float(speeds[0])
+    speeds = _from_stable(np.asarray(speeds, dtype=float), omega, zeta, aero_at)
 
     # zero speed, no aerodynamics: branch k is the upper root of mode k, branch n + k its
     # conjugate, with the exact eigenvectors [e_k, s e_k]
@@ -244,11 +277,30 @@ def flutter_search(omega: np.ndarray, zeta: np.ndarray | float, aero_at: AeroAt,
                 divergence_speed = refine(stiffness_margin, u0, u1)
                 break
 
+    def any_growth(u: float) -> float:
+        cq, cqdot = aero_at(u)
+        values = root_values(omega, zeta, cq, cqdot)
+        return float((values.real - 1e-9 * np.abs(values)).max())
+
     flutter_speed = frequency = branch = participation = None
+    unstable_from_zero = False
     for index, (speed, values, vectors) in enumerate(history):
-        if growth(values) > 0.0:
-            flutter_speed = speed if index == 0 else refine(flutter_growth,
-                                                            history[index - 1][0], speed)
+        # bracket on any root in the right half-plane: an oscillatory pair that went unstable
+        # between two grid speeds may have split into real roots by the next one
+        if float((values.real - 1e-9 * np.abs(values)).max()) > 0.0:
+            # unstable at the first speed only when no speed is stable (see _from_stable)
+            unstable_from_zero = index == 0
+            onset = speed if index == 0 else refine(any_growth, history[index - 1][0], speed)
+            cq, cqdot = aero_at(onset)
+            at_onset = root_values(omega, zeta, cq, cqdot)
+            if abs(at_onset[np.argmax(at_onset.real)].imag) <= omega_min:
+                # a real root through zero: static divergence, whatever the determinant says
+                if divergence_speed is None or onset < divergence_speed:
+                    divergence_speed = onset
+                unstable_from_zero = False
+                break
+            flutter_speed = onset if growth(values) <= 0.0 or index == 0 else refine(
+                flutter_growth, history[index - 1][0], speed)
             cq, cqdot = aero_at(flutter_speed)
             values_f, vectors_f = roots(omega, zeta, cq, cqdot)
             before_speed, before_values, before_vectors = history[max(index - 1, 0)]
@@ -273,9 +325,15 @@ def flutter_search(omega: np.ndarray, zeta: np.ndarray | float, aero_at: AeroAt,
             message += f" ({stopped})"
     elif flutter_speed is None:
         message = f"no flutter up to {speed_max:.4g} m/s"
+    elif unstable_from_zero:
+        flutter_speed = 0.0
+        message = (f"unstable from zero speed: {frequency:.4g} Hz ({labels[branch]} branch) "
+                   "has negative damping without air (check the damping and the structure)")
     else:
         message = (f"flutter at {flutter_speed:.4g} m/s, {frequency:.4g} Hz "
                    f"({labels[branch]} branch)")
+        if flutter_speed < requested_first:
+            message += f", below the first speed of the sweep ({requested_first:.4g} m/s)"
     solves = static_solves() if static_solves else 0
     return FlutterResult(flutter_speed=flutter_speed, flutter_frequency_hz=frequency,
                          critical_branch=branch,

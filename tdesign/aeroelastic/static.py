@@ -169,8 +169,13 @@ def displaced_base(model: AeroelasticModel, condition: FlightCondition, lineariz
     lattice = reference.coupling.deformed_lattice(reference.state.lattice, assembly,
                                                   displacement)
     moved = assembly.positions + displacement.reshape(-1, 6)[:, :3]
+
+    def rebuild(extra: np.ndarray) -> VortexLattice:
+        return reference.coupling.deformed_lattice(reference.state.lattice, assembly,
+                                                   displacement + extra)
+
     return linearisation_base(model, condition, linearization, assembly, lattice,
-                              reference.coupling, moved)
+                              reference.coupling, moved, rebuild)
 
 
 def _solve(model: AeroelasticModel, condition: FlightCondition, assembly: Assembly,

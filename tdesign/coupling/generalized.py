@@ -12,16 +12,16 @@ Scaling (for a fixed geometry): ``G0`` and ``G^phi`` scale with U, ``G^v`` does 
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import Callable
 
 import numpy as np
 
-from ..aero.analysis import reference_twins
+from ..aero.analysis import steady_lattice
 from ..aero.flight import FlightCondition
 from ..aero.lattice import VortexLattice, build_lattice
 from ..aero.linearised import LINEARIZATIONS, Linearization, linearised_forces
 from ..aero.steady import AerodynamicSystem, SteadyState, aerodynamic_system, solve_steady
 from ..errors import InputError
-from ..geometry.mesh import mesh_geometry
 from ..structure.assembly import Assembly, assemble
 from .model import AeroelasticModel
 from .transfer import LatticeCoupling, couple
@@ -94,6 +94,8 @@ class LinearisationBase:
         (the base lattice itself for ``full``; for ``classical`` the same planform with the
         freestream and wake along -x) and its links.
     n_dof : number of nodal DOFs of the structure.
+    rebuild : nodal displacement (n_dof,) -> the lattice of the base geometry displaced by it
+        (the finite rigid-link map from the undeformed lattice); what ``exact`` differentiates.
     """
 
     condition: FlightCondition
@@ -103,6 +105,7 @@ class LinearisationBase:
     perturbation_system: AerodynamicSystem
     perturbation_coupling: LatticeCoupling
     n_dof: int
+    rebuild: Callable[[np.ndarray], VortexLattice] | None = None
 
     def steady_force(self, motions: np.ndarray) -> np.ndarray:
         """Generalized steady force ``Q0`` (m,) on ``motions`` (n_dof, m), Lagrangian (the
@@ -126,29 +129,60 @@ class LinearisationBase:
             self.linearization)
         moving = links.segments.displacement_matrix(n) @ motions        # (3S, m)
         m = motions.shape[1]
-        return (moving.T @ forces.stiffness.reshape(-1, m),
-                moving.T @ forces.damping.reshape(-1, m))
+        stiffness = (self.exact_stiffness(motions) if self.linearization == "exact"
+                     else moving.T @ forces.stiffness.reshape(-1, m))
+        return stiffness, moving.T @ forces.damping.reshape(-1, m)
+
+    def exact_stiffness(self, motions: np.ndarray, relative_step: float = 1e-5) -> np.ndarray:
+        """``dQ/dq`` (m, m) of the nonlinear steady forces by central differences: per column,
+        the lattice rebuilt on the geometry displaced by ``+-h motions[:, k]`` (influence
+        coefficients, wake-shedding points and steady induced velocity all moving), solved
+        and its forces taken on the motions at the base points (Lagrangian).  The step puts
+        the largest point displacement at ``relative_step`` times the lattice's size, where
+        the truncation error (step^2) and the round-off (eps / step) are both below 1e-8
+        of the result."""
+        if self.rebuild is None:
+            raise InputError("the exact linearisation needs the lattice's rebuild map",
+                             field="linearization")
+        moving = self.coupling.segments.displacement_matrix(self.n_dof) @ motions
+        points = self.state.lattice.segment_centres
+        size = float(np.ptp(points, axis=0).max())
+        result = np.zeros((motions.shape[1], motions.shape[1]))
+        for k in range(motions.shape[1]):
+            largest = float(np.abs(moving[:, k]).max())
+            if largest == 0.0:
+                continue
+            step = relative_step * size / largest
+            forces = []
+            for sign in (1.0, -1.0):
+                lattice = self.rebuild(sign * step * motions[:, k])
+                state = solve_steady(aerodynamic_system(lattice), self.condition)
+                forces.append(moving.T @ state.segment_forces.reshape(-1))
+            result[:, k] = (forces[0] - forces[1]) / (2.0 * step)
+        return result
 
 
 def linearisation_base(model: AeroelasticModel, condition: FlightCondition,
                        linearization: Linearization, assembly: Assembly,
                        lattice: VortexLattice | None = None,
                        reference: LatticeCoupling | None = None,
-                       node_positions: np.ndarray | None = None) -> LinearisationBase:
+                       node_positions: np.ndarray | None = None,
+                       rebuild: Callable[[np.ndarray], VortexLattice] | None = None
+                       ) -> LinearisationBase:
     """Base lattice, steady state and couplings for linearising about ``condition``.
 
     ``lattice`` is the base geometry when given (e.g. statically deformed, built for the
     condition's freestream); otherwise the model's own, deflected, with the wake along V_inf.
-    For a deformed lattice, ``reference`` (the undeformed coupling) keeps the ownership and
-    ``node_positions`` (n_nodes, 3) gives the moved nodes for the rigid-link offsets.
+    For a deformed lattice, ``reference`` (the undeformed coupling) keeps the ownership,
+    ``node_positions`` (n_nodes, 3) gives the moved nodes for the rigid-link offsets and
+    ``rebuild`` the lattice at a further displacement (default for the model's own lattice:
+    its coupling's finite map).
     """
     if linearization not in LINEARIZATIONS:
         raise InputError(f"expected one of {', '.join(LINEARIZATIONS)}", field="linearization")
     unit = _unit_condition(condition)
     if lattice is None:
-        mesh = mesh_geometry(model.geometry).deflected(unit.deflections)
-        lattice = build_lattice(mesh, unit.freestream, model.core_fraction,
-                                reference_twins(model.geometry))
+        lattice = steady_lattice(model.geometry, unit, model.core_fraction)
     system = aerodynamic_system(lattice)
     state = solve_steady(system, unit)
     coupling = couple(lattice, assembly, reference, node_positions)
@@ -160,10 +194,13 @@ def linearisation_base(model: AeroelasticModel, condition: FlightCondition,
         perturbation_coupling = couple(plain, assembly, reference, node_positions)
     else:
         perturbation_system, perturbation_coupling = system, coupling
+    if rebuild is None and reference is None:
+        def rebuild(displacement: np.ndarray, base=lattice, links=coupling) -> VortexLattice:
+            return links.deformed_lattice(base, assembly, displacement)
     return LinearisationBase(condition=unit, linearization=linearization, state=state,
                              coupling=coupling, perturbation_system=perturbation_system,
                              perturbation_coupling=perturbation_coupling,
-                             n_dof=assembly.mass.shape[0])
+                             n_dof=assembly.mass.shape[0], rebuild=rebuild)
 
 
 def physical_aero_matrices(model: AeroelasticModel, condition: FlightCondition,

@@ -1,15 +1,20 @@
 """Lattice points on rigid links to structural nodes, attached by ownership.
 
 A panel belongs to the unit that carries its surface -- the control unit of the same name for
-panels on a control surface, the surface's main unit otherwise -- and, within that unit, to the
-spar node nearest to its strip along the spar axis (each rigid section carries one chordwise
-strip).  No coordinate test ever decides *which unit* owns a point: a stabilizer turned by
-phi_st has points below the fin tip and still belongs to the stabilizer.
+panels on a control surface, the surface's main unit otherwise.  No coordinate test ever
+decides *which unit* owns a point: a stabilizer turned by phi_st has points below the fin tip
+and still belongs to the stabilizer, and the fin's fairing strip (re-shaped to meet the turned
+stabilizer root, see :class:`tdesign.geometry.surface.Junction`) belongs to the fin.
 
-A point shared by panels of different owners (a filament between two strips, a corner on a hinge
-line) follows the average of their rigid-link motions.  Linear map for modes:
-``u = u_n + theta_n x r``, ``phi = theta_n``; finite map for deformed geometry:
-``x' = x_n + u_n + R(theta_n) r`` (links never stretch).
+Within its unit a point hangs on the two spar nodes that bracket it along the spar axis, with
+weights linear in its along-axis position (a beam spline of rigid links): every point --
+collocation point, filament centre, panel corner -- follows one continuous motion field, so
+the deformed lattice and the linearised point motions agree, and the transfer converges as
+the aerodynamic mesh is refined (a nearest-node rule makes strips midway between two nodes jump
+from one to the other with the panel count).  A point shared by panels of different units (a
+filament or corner on a hinge line) follows the average of their motions.  Linear map for
+modes: ``u = sum_i w_i (u_i + theta_i x r_i)``, ``phi = sum_i w_i theta_i``; finite map for
+deformed geometry: ``x' = sum_i w_i (x_i + u_i + R(theta_i) r_i)``.
 """
 
 from __future__ import annotations
@@ -87,33 +92,21 @@ class PointLinks:
         return result
 
 
-def _links(points: np.ndarray, owner_sets: list[list[int]], positions: np.ndarray
-           ) -> PointLinks:
-    width = max(len(owners) for owners in owner_sets)
-    nodes = -np.ones((len(points), width), dtype=np.int64)
-    weights = np.zeros((len(points), width))
-    offsets = np.zeros((len(points), width, 3))
-    for p, owners in enumerate(owner_sets):
-        for k, node in enumerate(owners):
-            nodes[p, k] = node
-            weights[p, k] = 1.0 / len(owners)
-            offsets[p, k] = points[p] - positions[node]
-    return PointLinks(nodes, weights, offsets)
-
-
 @dataclass(frozen=True)
 class LatticeCoupling:
     """How a lattice hangs on a structure.
 
     Attributes
     ----------
-    ring_owner : (N,) global structural node owning each ring (panel).
+    ring_unit : (N,) index into ``unit_names`` of the structural unit owning each ring.
+    unit_names : the structure's unit names.
     collocation : links of the collocation points.
     segments : links of the filament centres.
     corners : per mesh block, links of its (n_chord + 1) x (n_span + 1) corners (row-major).
     """
 
-    ring_owner: np.ndarray
+    ring_unit: np.ndarray
+    unit_names: tuple[str, ...]
     collocation: PointLinks
     segments: PointLinks
     corners: tuple[PointLinks, ...]
@@ -154,6 +147,56 @@ def _owning_units(structure, surface: str, control: str | None) -> str:
     return mains[0]
 
 
+def _unit_interpolation(assembly: Assembly, unit_name: str, points: np.ndarray
+                        ) -> tuple[np.ndarray, np.ndarray]:
+    """Global nodes (P, 2) and weights (P, 2) of the two spar nodes bracketing each point
+    (P, 3) along the unit's axis, linear in the along-axis position; a point beyond an end
+    hangs on the end node alone."""
+    unit = assembly.model.unit(unit_name)
+    nodes = unit.node_positions()
+    axis = unit.axis()
+    along_nodes = (nodes - nodes[0]) @ axis
+    along = np.clip((np.asarray(points) - nodes[0]) @ axis, along_nodes[0], along_nodes[-1])
+    left = np.clip(np.searchsorted(along_nodes, along, side="right") - 1, 0,
+                   len(along_nodes) - 2)
+    share = (along - along_nodes[left]) / (along_nodes[left + 1] - along_nodes[left])
+    first = assembly.node(unit_name, 0)
+    return (np.column_stack([first + left, first + left + 1]),
+            np.column_stack([1.0 - share, share]))
+
+
+def _interpolated_links(points: np.ndarray, unit_sets: list[tuple[str, ...]],
+                        assembly: Assembly, positions: np.ndarray) -> PointLinks:
+    """Links of points (P, 3) that follow the average, over their owning units, of each
+    unit's interpolated rigid-link motion (:func:`_unit_interpolation`)."""
+    width = 2 * max(len(units) for units in unit_sets)
+    nodes = -np.ones((len(points), width), dtype=np.int64)
+    weights = np.zeros((len(points), width))
+    groups: dict[str, list[int]] = {}
+    for p, units in enumerate(unit_sets):
+        for unit in units:
+            groups.setdefault(unit, []).append(p)
+    filled = np.zeros(len(points), dtype=np.int64)
+    for unit, members in groups.items():
+        members = np.asarray(members)
+        unit_nodes, unit_weights = _unit_interpolation(assembly, unit, points[members])
+        count = np.array([len(unit_sets[p]) for p in members], dtype=float)
+        for k in range(2):
+            nodes[members, filled[members]] = unit_nodes[:, k]
+            weights[members, filled[members]] = unit_weights[:, k] / count
+            filled[members] += 1
+    offsets = np.where(nodes[..., None] >= 0,
+                       points[:, None, :] - positions[np.maximum(nodes, 0)], 0.0)
+    return PointLinks(nodes, weights, offsets)
+
+
+def _relinked(links: PointLinks, points: np.ndarray, positions: np.ndarray) -> PointLinks:
+    """The same owners and weights, offsets from the current points and node positions."""
+    offsets = np.where(links.nodes[..., None] >= 0,
+                       points[:, None, :] - positions[np.maximum(links.nodes, 0)], 0.0)
+    return PointLinks(links.nodes, links.weights, offsets)
+
+
 def couple(lattice: VortexLattice, assembly: Assembly,
            reference: "LatticeCoupling | None" = None,
            node_positions: np.ndarray | None = None) -> LatticeCoupling:
@@ -163,61 +206,54 @@ def couple(lattice: VortexLattice, assembly: Assembly,
     ----------
     lattice : the lattice (possibly deformed).
     assembly : the structure.
-    reference : the coupling of the undeformed lattice; its ownership is kept (ownership is a
-        property of the panels, not of where they have moved).
+    reference : the coupling of the undeformed lattice; its owners and weights are kept
+        (ownership is a property of the panels, not of where they have moved).
     node_positions : (n_nodes, 3) current node positions for the rigid-link offsets (default:
         the structure's reference positions).
     """
-    structure = assembly.model
     mesh = lattice.mesh
-    offsets = mesh.block_offsets
-    ring_owner = np.empty(lattice.n_rings, dtype=np.int64)
-    block_panel_owner = []
-    for b, block in enumerate(mesh.blocks):
-        if reference is not None:
-            owners = reference.ring_owner[offsets[b]:offsets[b + 1]].reshape(block.shape)
-            block_panel_owner.append(owners)
-            ring_owner[offsets[b]:offsets[b + 1]] = owners.ravel()
-            continue
-        n_chord, n_span = block.shape
-        owners = np.empty((n_chord, n_span), dtype=np.int64)
-        corners = block.corners
-        strip_centre = 0.5 * (corners[:, :-1] + corners[:, 1:]).mean(axis=0)   # (n_span, 3)
-        for part_rows, control in ((range(0, block.hinge_row if block.control else n_chord),
-                                    None),
-                                   (range(block.hinge_row if block.control else n_chord,
-                                          n_chord), block.control)):
-            if len(part_rows) == 0:
-                continue
-            unit_name = _owning_units(structure, block.surface, control)
-            unit = structure.unit(unit_name)
-            nodes = unit.node_positions()
-            axis = unit.axis()
-            along_nodes = (nodes - nodes[0]) @ axis
-            along_strips = (strip_centre - nodes[0]) @ axis
-            nearest = np.argmin(np.abs(along_strips[:, None] - along_nodes[None, :]), axis=1)
-            global_nodes = np.array([assembly.node(unit_name, int(k)) for k in nearest])
-            owners[list(part_rows)] = global_nodes[None, :]
-        block_panel_owner.append(owners)
-        ring_owner[offsets[b]:offsets[b + 1]] = owners.ravel()
-
     positions = assembly.positions if node_positions is None else node_positions
-    collocation = _links(lattice.collocation, [[int(o)] for o in ring_owner], positions)
-    segment_sets = []
-    for rings in lattice.segment_rings:
-        owners = sorted({int(ring_owner[r]) for r in rings if r >= 0})
-        segment_sets.append(owners)
-    segments = _links(lattice.segment_centres, segment_sets, positions)
+    if reference is not None:
+        corners = tuple(_relinked(links, block.corners.reshape(-1, 3), positions)
+                        for links, block in zip(reference.corners, mesh.blocks))
+        return LatticeCoupling(
+            ring_unit=reference.ring_unit, unit_names=reference.unit_names,
+            collocation=_relinked(reference.collocation, lattice.collocation, positions),
+            segments=_relinked(reference.segments, lattice.segment_centres, positions),
+            corners=corners)
+
+    structure = assembly.model
+    unit_names = tuple(u.name for u in structure.units)
+    offsets = mesh.block_offsets
+    ring_unit = np.empty(lattice.n_rings, dtype=np.int64)
+    block_units = []
+    for b, block in enumerate(mesh.blocks):
+        n_chord = block.shape[0]
+        hinge = block.hinge_row if block.control else n_chord
+        units = np.empty(block.shape, dtype=np.int64)
+        units[:hinge] = unit_names.index(_owning_units(structure, block.surface, None))
+        if hinge < n_chord:
+            units[hinge:] = unit_names.index(_owning_units(structure, block.surface,
+                                                           block.control))
+        block_units.append(units)
+        ring_unit[offsets[b]:offsets[b + 1]] = units.ravel()
+
+    def names(indices) -> tuple[str, ...]:
+        return tuple(unit_names[i] for i in sorted(set(int(k) for k in indices)))
+
+    collocation = _interpolated_links(lattice.collocation,
+                                      [(unit_names[u],) for u in ring_unit], assembly,
+                                      positions)
+    segments = _interpolated_links(
+        lattice.segment_centres,
+        [names(ring_unit[r] for r in rings if r >= 0) for rings in lattice.segment_rings],
+        assembly, positions)
     corner_sets = []
-    for block, owners in zip(mesh.blocks, block_panel_owner):
+    for block, units in zip(mesh.blocks, block_units):
         n_chord, n_span = block.shape
-        sets = [[set() for _ in range(n_span + 1)] for _ in range(n_chord + 1)]
-        for i in range(n_chord + 1):
-            for j in range(n_span + 1):
-                around = owners[max(i - 1, 0):min(i + 1, n_chord),
-                                max(j - 1, 0):min(j + 1, n_span)]
-                sets[i][j] = {int(o) for o in around.ravel()}
-        corner_sets.append(sets)
+        corner_sets.append([[{int(u) for u in units[max(i - 1, 0):min(i + 1, n_chord),
+                                                     max(j - 1, 0):min(j + 1, n_span)].ravel()}
+                             for j in range(n_span + 1)] for i in range(n_chord + 1)])
     # Consecutive blocks of a surface keep their own copies of the shared edge column; the
     # copies are one physical line and must move as one, or coincident filaments would slide
     # apart under elastic motion and pick up spurious mutual forces.
@@ -227,8 +263,9 @@ def couple(lattice: VortexLattice, assembly: Assembly,
         for i in range(len(corner_sets[b])):
             merged = corner_sets[b - 1][i][-1] | corner_sets[b][i][0]
             corner_sets[b - 1][i][-1] = corner_sets[b][i][0] = merged
-    corner_links = [
-        _links(block.corners.reshape(-1, 3), [sorted(c) for row in sets for c in row], positions)
-        for block, sets in zip(mesh.blocks, corner_sets)]
-    return LatticeCoupling(ring_owner=ring_owner, collocation=collocation, segments=segments,
-                           corners=tuple(corner_links))
+    corner_links = tuple(
+        _interpolated_links(block.corners.reshape(-1, 3),
+                            [names(c) for row in sets for c in row], assembly, positions)
+        for block, sets in zip(mesh.blocks, corner_sets))
+    return LatticeCoupling(ring_unit=ring_unit, unit_names=unit_names,
+                           collocation=collocation, segments=segments, corners=corner_links)

@@ -306,6 +306,8 @@ class SizingProblem:
         if self.settings.linearization == "classical":
             base = linearisation_base(model, self._condition(point, 1.0), "classical",
                                       assembly, base.state.lattice, base.coupling)
+        elif self.settings.linearization != "full":
+            base = replace(base, linearization=self.settings.linearization)
         return base.linearise(basis.shapes)
 
     def _deformed(self, model: AeroelasticModel, assembly: Assembly, basis: _Basis,

@@ -129,14 +129,22 @@ class PanelMesh:
 
 
 def _section_chord_vectors(surface: LiftingSurface) -> np.ndarray:
-    """Chord vectors (n_sections, 3) [m] after twist about the local span direction."""
+    """Chord vectors (n_sections, 3) [m] after twist about the local span direction.
+
+    A section of one half of a mirrored pair that lies on the plane of symmetry twists about
+    that plane's normal instead: about a dihedral span direction its trailing edge would leave
+    the plane, to the opposite side on each half, opening a gap between the two roots.
+    """
     leading_edges = np.array([s.leading_edge for s in surface.sections])
     steps = np.diff(leading_edges, axis=0)
     steps -= np.outer(steps @ _CHORD_DIRECTION, _CHORD_DIRECTION)  # span lies in the y-z plane
     steps /= np.linalg.norm(steps, axis=1, keepdims=True)
     spans = np.vstack([steps[:1], steps[:-1] + steps[1:], steps[-1:]])
+    scale = max(float(np.abs(leading_edges).max()), 1e-300)
     vectors = []
     for section, span in zip(surface.sections, spans):
+        if surface.mirror_pair and abs(section.leading_edge[2]) <= 1e-12 * scale:
+            span = np.array([0.0, 0.0, 1.0 if span[2] >= 0.0 else -1.0])
         rotation = rotation_matrix(span, section.twist)
         vectors.append(section.chord * (rotation @ _CHORD_DIRECTION))
     return np.array(vectors)
@@ -164,13 +172,19 @@ def _blocks_by_control(surface: LiftingSurface, span_nodes: np.ndarray) -> list[
     return ranges
 
 
-def mesh_surface(surface: LiftingSurface) -> tuple[PanelBlock, ...]:
-    """Panel blocks of one surface (setting applied, mirrored if the surface is an image)."""
+def mesh_surface(surface: LiftingSurface,
+                 span_breakpoints: tuple[float, ...] = ()) -> tuple[PanelBlock, ...]:
+    """Panel blocks of one surface (setting applied, mirrored if the surface is an image).
+
+    ``span_breakpoints`` are further span fractions that must be panel edges (a fairing's
+    limit).
+    """
     section_fractions = surface.span_fractions()
     control_edges = [e for c in surface.controls for e in (c.span_start, c.span_end)]
     span_nodes = with_breakpoints(
         node_distribution(surface.panels.spanwise, surface.panels.spanwise_spacing),
-        list(section_fractions[1:-1]) + [e for e in control_edges if 0.0 < e < 1.0])
+        list(section_fractions[1:-1]) + [e for e in (*control_edges, *span_breakpoints)
+                                         if 0.0 < e < 1.0])
     chord_nodes = with_breakpoints(
         node_distribution(surface.panels.chordwise, surface.panels.chordwise_spacing),
         [c.hinge_chord_fraction for c in surface.controls])
@@ -238,12 +252,55 @@ def _check_panels(blocks: list[PanelBlock]) -> None:
 
 
 def mesh_geometry(geometry: Geometry) -> PanelMesh:
-    """Panel mesh of every surface of ``geometry``."""
-    blocks: list[PanelBlock] = []
-    for surface in geometry.surfaces:
-        blocks.extend(mesh_surface(surface))
+    """Panel mesh of every surface of ``geometry``, junction edges fitted to their leaders."""
+    limits: dict[str, list[float]] = {}
+    for junction in geometry.junctions:
+        limits.setdefault(junction.surface, []).append(junction.fairing_limit)
+    meshed = {surface.name: mesh_surface(surface, tuple(limits.get(surface.name, ())))
+              for surface in geometry.surfaces}
+    for index, junction in enumerate(geometry.junctions):
+        meshed[junction.surface] = _fit_junction(junction, meshed, f"junctions[{index}]")
+    blocks = [block for surface in geometry.surfaces for block in meshed[surface.name]]
     return PanelMesh(blocks=tuple(blocks),
                      surface_names=tuple(s.name for s in geometry.surfaces))
+
+
+def _edge_nodes(blocks: tuple[PanelBlock, ...], edge: str) -> np.ndarray:
+    """(n_chord + 1, 3) corners [m] on a surface's root (span fraction 0) or tip (1) edge."""
+    wanted = 0.0 if edge == "root" else 1.0
+    for block in blocks:
+        for column in (0, -1):
+            if abs(block.span_fractions[column] - wanted) <= 1e-12:
+                return block.corners[:, column]
+    raise GeometryError(f"no {edge} edge found", field="edge")   # pragma: no cover
+
+
+def _fit_junction(junction, meshed: dict, where: str) -> tuple[PanelBlock, ...]:
+    """The follower's blocks with its edge moved onto the leader's, faded over the fairing."""
+    leaders = [_edge_nodes(meshed[name], junction.meets_edge) for name in junction.meets]
+    target = leaders[0]
+    scale = max(float(np.abs(target).max()), 1e-300)
+    for name, nodes in zip(junction.meets[1:], leaders[1:]):
+        if nodes.shape != target.shape or np.abs(nodes - target).max() > 1e-9 * scale:
+            raise GeometryError(f"the {junction.meets_edge} edges of {junction.meets[0]} and "
+                                f"{name} do not coincide, so {junction.surface} cannot meet "
+                                "both", field=f"{where}.meets")
+    blocks = meshed[junction.surface]
+    own = _edge_nodes(blocks, junction.edge)
+    if own.shape != target.shape:
+        raise GeometryError(
+            f"the {junction.edge} edge of {junction.surface} has {own.shape[0]} chordwise "
+            f"panel nodes and the {junction.meets_edge} edge of {junction.meets[0]} has "
+            f"{target.shape[0]}: a junction needs node-to-node edges (same chordwise panel "
+            "count, spacing and hinge-line count)", field=where)
+    move = target - own                                              # (n_chord + 1, 3)
+    fitted = []
+    for block in blocks:
+        weight = junction.fairing_weight(block.span_fractions)      # (n_span + 1,)
+        corners = block.corners + weight[None, :, None] * move[:, None, :]
+        fitted.append(replace(block, corners=corners))
+    _check_panels(fitted)
+    return tuple(fitted)
 
 
 def default_reference(geometry: Geometry, mesh: PanelMesh) -> ReferenceValues:

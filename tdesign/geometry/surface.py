@@ -158,6 +158,9 @@ class LiftingSurface:
     setting : optional rigid setting rotation.
     mirrored : the surface is the image about the 0xy plane of the one the sections describe
         (the sections are those of its twin; normals stay mirror-symmetric).
+    mirror_pair : the surface is one half of a mirrored pair: a section on the plane of
+        symmetry is then twisted about the normal of that plane (z), so that both halves'
+        root chords stay in the plane and meet, whatever their dihedral.
     """
 
     name: str
@@ -166,6 +169,7 @@ class LiftingSurface:
     controls: tuple[ControlSurface, ...] = ()
     setting: SurfaceSetting | None = None
     mirrored: bool = False
+    mirror_pair: bool = False
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "sections", tuple(self.sections))
@@ -204,6 +208,72 @@ class LiftingSurface:
         sign = 1.0 if np.all(z >= -1e-12) else (-1.0 if np.all(z <= 1e-12) else 0.0)
         return -sign if self.mirrored else sign
 
+    def refined(self, factor: float) -> "LiftingSurface":
+        """The surface with both panel counts multiplied by ``factor`` (rounded, >= 1)."""
+        panels = self.panels
+        return replace(self, panels=replace(
+            panels, chordwise=max(1, int(round(panels.chordwise * factor))),
+            spanwise=max(1, int(round(panels.spanwise * factor)))))
+
+
+EDGES = ("root", "tip")
+
+
+@dataclass(frozen=True)
+class Junction:
+    """Where one surface's edge meets another's: the follower's edge is that of its leader.
+
+    A T-tail's stabilizer turns on the fin tip inside a fairing.  The lattice stays
+    watertight at every setting if the fin's edge *is* the stabilizer's root chord as turned:
+    the follower's edge nodes are moved onto the leader's edge nodes, and the move fades out
+    linearly over the fairing, the part of the follower's span next to that edge (a
+    fixed fraction of the span, so refining the mesh converges to one surface).  Filaments on
+    the common edge are then twins at every setting, and no filament of one surface crosses
+    the other's panels.
+
+    Attributes
+    ----------
+    surface : the follower (it must have no setting of its own).
+    edge : ``root`` (its first section) or ``tip`` (its last).
+    meets : the leader surface(s): the halves of a mirrored surface share one root edge.
+    meets_edge : the leader's edge, ``root`` or ``tip``.
+    fairing_span_fraction : (0, 1] the part of the follower's span the fairing spans; it is
+        made a panel edge and must hold no control surface.
+    """
+
+    surface: str
+    edge: str
+    meets: tuple[str, ...]
+    meets_edge: str = "root"
+    fairing_span_fraction: float = 0.1
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "meets", tuple(self.meets))
+        for name in ("edge", "meets_edge"):
+            if getattr(self, name) not in EDGES:
+                raise GeometryError(f"expected one of {', '.join(EDGES)}", field=name)
+        if not self.meets:
+            raise GeometryError("a junction needs the surface it meets", field="meets")
+        if self.surface in self.meets:
+            raise GeometryError("a surface cannot meet itself", field="meets")
+        fraction = self.fairing_span_fraction
+        if not _finite(fraction) or not 0.0 < fraction <= 1.0:
+            raise GeometryError(f"expected a fraction in (0, 1] (got {fraction})",
+                                field="fairing_span_fraction")
+
+    @property
+    def fairing_limit(self) -> float:
+        """Span fraction of the follower where the fairing starts (the move is zero there)."""
+        return 1.0 - self.fairing_span_fraction if self.edge == "tip" \
+            else self.fairing_span_fraction
+
+    def fairing_weight(self, span_fractions: np.ndarray) -> np.ndarray:
+        """Share (same shape as ``span_fractions``) of the edge move applied at each station:
+        1 on the edge, 0 from the fairing limit on."""
+        eta = np.asarray(span_fractions, dtype=float)
+        distance = (1.0 - eta) if self.edge == "tip" else eta
+        return np.clip(1.0 - distance / self.fairing_span_fraction, 0.0, 1.0)
+
 
 def mirrored_pair(surface: LiftingSurface) -> tuple[LiftingSurface, LiftingSurface]:
     """The right and left halves (``<name>_right``, ``<name>_left``) of a surface and its image.
@@ -219,7 +289,8 @@ def mirrored_pair(surface: LiftingSurface) -> tuple[LiftingSurface, LiftingSurfa
         controls = tuple(replace(control, name=f"{control.name}_{suffix}",
                                  family=control.family or control.name)
                          for control in half.controls)
-        return replace(half, name=f"{half.name}_{suffix}", controls=controls, mirrored=mirrored)
+        return replace(half, name=f"{half.name}_{suffix}", controls=controls, mirrored=mirrored,
+                       mirror_pair=True)
 
     original_is_right = surface.side > 0.0
     original = named(surface, "right" if original_is_right else "left", False)
@@ -261,9 +332,11 @@ class Geometry:
 
     surfaces: tuple[LiftingSurface, ...]
     reference: ReferenceValues | None = None
+    junctions: tuple[Junction, ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "surfaces", tuple(self.surfaces))
+        object.__setattr__(self, "junctions", tuple(self.junctions))
         if not self.surfaces:
             raise GeometryError("a model needs at least one surface", field="surfaces")
         names = [surface.name for surface in self.surfaces]
@@ -275,6 +348,52 @@ class Geometry:
         if len(set(controls)) != len(controls):
             raise GeometryError("control surface names must be unique across the model",
                                 field="surfaces")
+        self._check_junctions(names)
+
+    def _check_junctions(self, names: list[str]) -> None:
+        followed = set()
+        for index, junction in enumerate(self.junctions):
+            where = f"junctions[{index}]"
+            for name in (junction.surface, *junction.meets):
+                if name not in names:
+                    raise GeometryError(f"no surface named {name!r} (surfaces: "
+                                        f"{', '.join(names)})", field=where)
+            if (junction.surface, junction.edge) in followed:
+                raise GeometryError(f"the {junction.edge} of {junction.surface} already "
+                                    "follows another surface", field=where)
+            followed.add((junction.surface, junction.edge))
+            follower = self.surface(junction.surface)
+            if follower.setting is not None:
+                raise GeometryError(f"{junction.surface} has a setting of its own: the "
+                                    "surface that turns must be the one it meets",
+                                    field=f"{where}.surface")
+            for leader in junction.meets:
+                edge = 0.0 if junction.meets_edge == "root" else 1.0
+                for control in self.surface(leader).controls:
+                    if abs((control.span_start if edge == 0.0 else control.span_end)
+                           - edge) <= 1e-12:
+                        raise GeometryError(
+                            f"control surface {control.name} of {leader} reaches the "
+                            f"junction edge ({junction.meets_edge}): its side edge would "
+                            f"slide along the fixed edge of {junction.surface} as it turns, "
+                            "which no lattice resolves (the critical speed then falls with "
+                            "every refinement); start it outboard of the fairing",
+                            field=f"{where}.meets")
+            low, high = sorted((junction.fairing_limit, 1.0 if junction.edge == "tip" else 0.0))
+            for control in follower.controls:
+                if control.span_start < high - 1e-12 and control.span_end > low + 1e-12:
+                    raise GeometryError(f"control surface {control.name} of "
+                                        f"{junction.surface} reaches into the fairing "
+                                        f"(span fractions {low:g} ... {high:g}); expected a "
+                                        "smaller fairing_span_fraction",
+                                        field=f"{where}.fairing_span_fraction")
+
+    def refined(self, factor: float) -> "Geometry":
+        """The geometry with every panel count multiplied by ``factor`` (> 0)."""
+        if not _finite(factor) or factor <= 0.0:
+            raise GeometryError(f"expected a refinement factor > 0 (got {factor})",
+                                field="mesh_refinement")
+        return replace(self, surfaces=tuple(s.refined(factor) for s in self.surfaces))
 
     def surface(self, name: str) -> LiftingSurface:
         for surface in self.surfaces:

@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from ..study.convergence import mesh_convergence_lines, sizing_mesh_lines
 from .plots import (calibration_figure, envelope_figures, mass_breakdown_figure,
                     pareto_boundary_figure,
                     pareto_front_figure, pareto_trends_figure, polar_figure,
@@ -411,6 +412,16 @@ def write_report(out_dir: str | Path, formats: tuple[str, ...] = ("html", "markd
             lines_summary += envelope_comparison(summary, flutter)
     if (out / "modal_convergence.csv").exists():
         lines_summary += _convergence_lines(pd.read_csv(out / "modal_convergence.csv"))
+    if (out / "mesh_convergence.csv").exists():
+        mesh_table = pd.read_csv(out / "mesh_convergence.csv")
+        lines_summary += mesh_convergence_lines(mesh_table)
+        extra_tables.append(("Mesh and vortex-core convergence of the critical case",
+                             mesh_table))
+    if (out / "sizing_mesh_convergence.csv").exists():
+        sizing_mesh = pd.read_csv(out / "sizing_mesh_convergence.csv")
+        lines_summary += sizing_mesh_lines(sizing_mesh)
+        extra_tables.append(("Each optimum at its critical point on refined lattices",
+                             sizing_mesh))
     if kind == "calibration" and (out / "calibration_frequencies.csv").exists():
         calibration_lines, calibration_tables = _calibration_section(out, save)
         lines_summary += calibration_lines

@@ -180,7 +180,7 @@ def calibrate(data: dict, source: str, spec: dict, settings: dict,
     from scipy.optimize import differential_evolution, least_squares
 
     from ..aeroelastic.analysis import condition_from_degrees
-    from ..aeroelastic.static import static_equilibrium
+    from ..aeroelastic.static import static_equilibrium, static_equilibrium_full
     from ..structure.assembly import assemble
     from ..structure.modes import modal_analysis
     from .model_file import model_from_data
@@ -227,10 +227,13 @@ def calibrate(data: dict, source: str, spec: dict, settings: dict,
         if static and with_static:
             model = model_from_data(changed, source).aeroelastic()
             at = model.with_setting(np.radians(static["phi_st_deg"]))
-            structure_modes = modal_analysis(assemble(at.structure), settings["n_modes"])
-            result = static_equilibrium(at, condition_from_degrees(
-                static["alpha_deg"], 0.0, {}, static["speed_mps"], settings["density_kgpm3"]),
-                structure_modes)
+            condition = condition_from_degrees(static["alpha_deg"], 0.0, {},
+                                               static["speed_mps"], settings["density_kgpm3"])
+            if static.get("method", "full") == "full":
+                result = static_equilibrium_full(at, condition, assemble(at.structure))
+            else:
+                result = static_equilibrium(at, condition, modal_analysis(
+                    assemble(at.structure), settings["n_modes"]))
             tips = result.tip_displacements().set_index("surface")
             deflection = float(tips.loc[static["surface"], static["component"]])
             ratio = max(deflection / static["target_m"], 1e-6) if result.converged else 1e-6

@@ -241,16 +241,18 @@ def evaluate_case(payload: dict) -> dict:
     from threadpoolctl import threadpool_limits
 
     from ..errors import TdesignError
-    from .model_file import model_from_data
+    from .model_file import mesh_variant, model_from_data
     from .overrides import apply_overrides
 
     start = time.perf_counter()
     try:
         with threadpool_limits(limits=1, user_api="blas"):
-            data = apply_overrides(payload["model_data"], payload["overrides"])
-            loaded = model_from_data(data, payload["model_path"])
             kind, parameters, settings = payload["kind"], payload["parameters"], payload[
                 "settings"]
+            data = mesh_variant(apply_overrides(payload["model_data"], payload["overrides"]),
+                                settings.get("mesh_refinement", 1.0),
+                                settings.get("vortex_core_fraction"))
+            loaded = model_from_data(data, payload["model_path"])
             if kind == "aero":
                 record = _aero(loaded, parameters)
             elif kind == "calibration":

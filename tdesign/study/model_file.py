@@ -6,18 +6,21 @@ The field reference in the README is generated from the ``description`` texts be
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Literal
 
 from pydantic import BeforeValidator, Field
 
 from ..aero.lattice import DEFAULT_CORE_FRACTION
 from ..errors import InputError
+from ..aero.analysis import check_geometry_clearance
 from ..geometry.mesh import mesh_surface
-from ..geometry.surface import (ControlSurface, Geometry, LiftingSurface, PanelLayout,
-                                ReferenceValues, Section, SurfaceSetting, mirrored_pair)
+from ..geometry.surface import (ControlSurface, Geometry, Junction, LiftingSurface,
+                                PanelLayout, ReferenceValues, Section, SurfaceSetting,
+                                mirrored_pair)
 from ..coupling.model import AeroelasticModel
 from ..structure.model import StructuralModel
 from .structure_file import StructureSpec, build_structure
@@ -82,6 +85,19 @@ class AerodynamicsSpec(Strict):
                                                  "smaller panel dimension"))
 
 
+class JunctionSpec(Strict):
+    surface: str = Field(min_length=1, description="the surface whose edge follows another's "
+                         "at every setting (the fin, which carries the fairing)")
+    edge: Literal["root", "tip"] = Field("tip", description="its edge: root (first section) "
+                                         "or tip (last section)")
+    meets: str = Field(min_length=1, description="the surface it meets, as written (both "
+                       "halves of a mirrored surface)")
+    meets_edge: Literal["root", "tip"] = Field("root", description="the edge it meets")
+    fairing_span_fraction: Annotated[float, BeforeValidator(number), Field(gt=0.0, le=1.0)] = (
+        Field(0.1, description="part of the follower's span over which its edge's move onto "
+                               "the other edge fades out (no control surface there)"))
+
+
 class ModelSpec(Strict):
     name: str = Field("model", description="model name used in reports")
     description: str = Field("", description="free text")
@@ -90,6 +106,9 @@ class ModelSpec(Strict):
     aerodynamics: AerodynamicsSpec = Field(default_factory=AerodynamicsSpec,
                                            description="lattice options")
     surfaces: list[SurfaceSpec] = Field(min_length=1, description="lifting surfaces")
+    junctions: list[JunctionSpec] = Field(default_factory=list, description="edges that meet: "
+                                          "the follower's edge is fitted to the other "
+                                          "surface's edge at every setting (T-tail junction)")
     structure: StructureSpec | None = Field(None, description="beam structure (units, joints, "
                                             "hinges, root)")
 
@@ -144,12 +163,30 @@ def geometry_from_spec(spec: ModelSpec, document: YamlDocument | None = None) ->
             surfaces.extend(_surface(surface_spec))
         except InputError as error:
             raise _located(error, ("surfaces", index), document) from None
+    halves = {s.name: ((f"{s.name}_right", f"{s.name}_left") if s.mirror else (s.name,))
+              for s in spec.surfaces}
+    junctions = []
+    for index, j in enumerate(spec.junctions):
+        for key in ("surface", "meets"):
+            if getattr(j, key) not in halves:
+                raise _located(InputError(f"no surface named {getattr(j, key)!r} (surfaces: "
+                                          f"{', '.join(halves)})", field=key),
+                               ("junctions", index), document)
+        if len(halves[j.surface]) != 1:
+            raise _located(InputError("a mirrored surface cannot be the follower: name the "
+                                      "surface whose edge the halves meet", field="surface"),
+                           ("junctions", index), document)
+        junctions.append(Junction(j.surface, j.edge, halves[j.meets], j.meets_edge,
+                                  j.fairing_span_fraction))
     reference = None
     try:
         if spec.reference is not None:
             r = spec.reference
             reference = ReferenceValues(r.area_m2, r.chord_m, r.span_m, tuple(r.moment_point_m))
-        return Geometry(tuple(surfaces), reference)
+        geometry = Geometry(tuple(surfaces), reference, tuple(junctions))
+        # junction edges that cannot meet, and surfaces that cross, are input errors too
+        check_geometry_clearance(geometry)
+        return geometry
     except InputError as error:
         raise _located(error, (), document) from None
 
@@ -173,9 +210,47 @@ def _split_field(field: str | None) -> list:
     return parts
 
 
-def load_model(path: str | Path) -> LoadedModel:
-    """Load, validate and build a model file; raises :class:`InputError` naming the field."""
-    return model_from_document(YamlDocument(path))
+def load_model(path: str | Path, refinement: float = 1.0,
+               core_fraction: float | None = None) -> LoadedModel:
+    """Load, validate and build a model file; raises :class:`InputError` naming the field.
+
+    ``refinement`` multiplies every panel count, ``core_fraction`` replaces the model's
+    vortex-core fraction (see :func:`mesh_variant`).
+    """
+    document = YamlDocument(path)
+    model = model_from_document(document)   # errors located in the file as written
+    if refinement == 1.0 and core_fraction is None:
+        return model
+    return model_from_data(mesh_variant(document.data, refinement, core_fraction), str(path))
+
+
+def mesh_variant(data: dict, refinement: float = 1.0,
+                 core_fraction: float | None = None) -> dict:
+    """Model data with every surface's panel counts times ``refinement`` (rounded, >= 1) and,
+    if given, the vortex-core fraction replaced: the lattice of a convergence check.  The
+    fairing of a junction and every breakpoint are fractions of the span, so the refined
+    lattice describes the same surfaces."""
+    if not (isinstance(refinement, (int, float)) and math.isfinite(refinement)
+            and refinement > 0):
+        raise InputError(f"expected a refinement factor > 0 (got {refinement})",
+                         field="mesh_refinement")
+    variant = copy.deepcopy(data)
+    defaults = PanelSpec()
+    for surface in variant.get("surfaces") or []:
+        if not isinstance(surface, dict):
+            continue
+        panels = surface.setdefault("panels", {})
+        if not isinstance(panels, dict):
+            continue
+        for key in ("chordwise", "spanwise"):
+            count = panels.get(key, getattr(defaults, key))
+            if isinstance(count, int) and not isinstance(count, bool):
+                panels[key] = max(1, int(round(count * refinement)))
+    if core_fraction is not None:
+        aerodynamics = variant.setdefault("aerodynamics", {})
+        if isinstance(aerodynamics, dict):
+            aerodynamics["vortex_core_fraction"] = float(core_fraction)
+    return variant
 
 
 def model_from_data(data: dict, source: str) -> LoadedModel:

@@ -13,6 +13,8 @@ import pandas as pd
 
 from .. import __version__
 from .cases import Case, case_payload, make_cases
+from .convergence import (check_mesh_convergence, check_modal_convergence,
+                          check_sizing_mesh_convergence, mesh_convergence_runs)
 from .executors import run_cases
 from .store import ResultsStore
 from .study_file import LoadedStudy
@@ -129,6 +131,12 @@ def run_study(study: LoadedStudy, output_dir: str | Path, *, workers: int | None
             report.total += 1
         files.extend(check_modal_convergence(study, out, cases, finished, store, workers,
                                              scheduler, on_result))
+    if study.spec.outputs.convergence_mesh:
+        check = (check_sizing_mesh_convergence if study.spec.analysis.kind == "sizing"
+                 else check_mesh_convergence)
+        if isinstance(report, Progress):
+            report.total += mesh_convergence_runs(study)
+        files.extend(check(study, out, cases, finished, store, workers, scheduler, on_result))
     if study.spec.analysis.kind == "calibration":
         files.append(write_calibrated_model(study, out, finished[cases[0].key]))
     if study.spec.analysis.kind == "sizing":
@@ -207,42 +215,6 @@ def _run_pareto(study: LoadedStudy, cases: list[Case], store: ResultsStore,
         cases = cases + repairs
         run(repairs)
     return cases
-
-
-def check_modal_convergence(study: LoadedStudy, out: Path, cases: list[Case],
-                            finished: dict, store: ResultsStore, workers, scheduler,
-                            on_result) -> list[Path]:
-    """The case with the lowest flutter speed again on ``outputs.convergence_modes`` modes:
-    the critical speed of a truncated modal basis is only as good as the basis, and the
-    load-dependent terms of the full linearisation need more modes than the structure's
-    frequencies suggest.  The check is a case of the results store like any other (its key
-    adds the mode count), so an interrupted study does not redo it; it writes
-    ``modal_convergence.csv``."""
-    import hashlib
-
-    flutter = [(finished[c.key]["outputs"]["flutter_speed_mps"], c.index, c) for c in cases
-               if c.kind == "flutter" and finished[c.key]["status"] in ("ok", "diverged")
-               and finished[c.key]["outputs"].get("flutter_speed_mps") is not None]
-    if not flutter:
-        return []
-    speed, _, case = min(flutter, key=lambda item: item[:2])
-    modes = study.spec.outputs.convergence_modes
-    payload = case_payload(study, case, str(store.cases_dir))
-    payload["settings"] = {**payload["settings"], "n_modes": modes}
-    payload["key"] = hashlib.sha256(f"{case.key}:modes={modes}".encode()).hexdigest()[:32]
-    if payload["key"] not in finished:
-        run_cases([payload], 1, scheduler, on_result, finished=finished)
-    check = finished[payload["key"]]
-    checked = (check.get("outputs") or {}).get("flutter_speed_mps")
-    row = {"case": case.index, **{k: v for k, v in case.parameters.items()
-                                   if not isinstance(v, (dict, list))},
-           "n_modes": study.spec.settings.n_modes, "flutter_speed_mps": speed,
-           "check_modes": modes, "check_speed_mps": checked,
-           "change_pct": None if checked is None else 100 * (checked / speed - 1),
-           "check_status": check["status"]}
-    path = out / "modal_convergence.csv"
-    pd.DataFrame([row]).to_csv(path, index=False)
-    return [path]
 
 
 def write_calibrated_model(study: LoadedStudy, out: Path, record: dict) -> Path:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import copy
 import hashlib
 import json
+import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -17,6 +18,7 @@ from typing import Annotated, Literal, Union
 
 from pydantic import Field, field_validator, model_validator
 
+from ..aero.analysis import check_geometry_clearance
 from ..errors import InputError
 from .model_file import LoadedModel, model_from_data
 from .overrides import apply_overrides, OverrideError, scaled_fields
@@ -25,7 +27,8 @@ from .yaml_io import YamlDocument
 
 AngleDeg = Annotated[Number, Field(gt=-89.0, lt=89.0)]
 Geometry = Literal["initial", "deformed"]
-Linearization = Literal["full", "classical"]
+Linearization = Literal["full", "classical", "corrected", "exact"]
+SizingLinearization = Literal["full", "classical", "corrected"]
 
 
 class SettingsSpec(Strict):
@@ -42,6 +45,11 @@ class SettingsSpec(Strict):
     symmetry: Literal["all", "antisymmetric", "symmetric"] = Field(
         "all", description="flutter of all modes, or of the modes of one symmetry about 0xy "
         "among the n_modes (exact in a symmetric condition: no sideslip, no deflection)")
+    mesh_refinement: Annotated[Number, Field(gt=0.0, le=8.0)] = Field(
+        1.0, description="every panel count of the model times this factor (rounded)")
+    vortex_core_fraction: Annotated[Number, Field(gt=0.0, le=0.25)] | None = Field(
+        None, description="vortex-core radius as a fraction of the smaller panel dimension "
+        "(default: the model's)")
 
     @model_validator(mode="after")
     def _range(self) -> "SettingsSpec":
@@ -91,7 +99,8 @@ class FlutterAnalysisSpec(Strict):
     phi_st_deg: AngleDeg = Field(0.0, description="stabilizer setting (deg)")
     geometry: Geometry = Field("initial", description="initial or deformed (static "
                                "equilibrium at every speed)")
-    linearization: Linearization = Field("full", description="full or classical")
+    linearization: Linearization = Field("full", description="full, classical, corrected or "
+                                         "exact")
     deflections_deg: dict[str, Number] = Field(default_factory=dict, description="(deg)")
 
 
@@ -108,7 +117,7 @@ class EnvelopeAnalysisSpec(Strict):
     phi_st_ref_deg: AngleDeg = Field(0.0, description="phi_st of the alpha branch of a cross")
     geometry: list[Geometry] = Field(["initial"], min_length=1, description="initial, deformed")
     linearization: list[Linearization] = Field(["full"], min_length=1,
-                                               description="full, classical")
+                                               description="full, classical, corrected, exact")
     beta_deg: AngleDeg = Field(0.0, description="sideslip (deg)")
 
 
@@ -169,6 +178,10 @@ class StaticTargetSpec(Strict):
     component: Literal["dx_m", "dy_m", "dz_m"] = Field("dy_m", description="tip component")
     target_m: Number = Field(description="target tip displacement (m)")
     weight: PositiveNumber = Field(1.0, description="weight against one frequency")
+    method: Literal["modal", "full"] = Field(
+        "full", description="static solution the target is met on: full (all FE DOFs, the "
+        "converged one: in-plane stabilizer deformation needs many modes) or modal "
+        "(settings.n_modes modes)")
     fit_by: str | None = Field(None, description="name of a `scale` parameter that scales "
                                "every stiffness and mass together: frequencies cannot see "
                                "it, so it is left out of the frequency fit and set "
@@ -278,7 +291,9 @@ class _EnvelopeSizingSpec(Strict):
     variables: list[DesignVariableSpec] = Field(min_length=1, description="design variables")
     alpha_deg: list[AngleDeg] = Field(min_length=1, description="envelope angles of attack")
     phi_st_deg: list[AngleDeg] = Field(min_length=1, description="envelope settings (deg)")
-    linearization: Linearization = Field("full", description="full or classical")
+    linearization: SizingLinearization = Field(
+        "full", description="full, classical or corrected (exact has no gradients on "
+        "physical DOFs)")
     speed_max_mps: PositiveNumber | None = Field(None, description="upper end of each "
                                                  "critical-speed search (default 1.5 V_req)")
     n_speeds: Annotated[int, Field(ge=4, le=400)] = Field(40, description="search grid points")
@@ -399,6 +414,22 @@ class PublishedReferenceSpec(Strict):
         default_factory=dict, description="named flutter-frequency ranges [low, high] (Hz)")
 
 
+class MeshConvergenceSpec(Strict):
+    refinements: list[Annotated[Number, Field(gt=0.0, le=8.0)]] = Field(
+        [1.0, 2.0, 3.0], min_length=2, description="mesh refinement factors the critical case "
+        "runs on (the study's settings.mesh_refinement among them is not run again); three "
+        "or more give a Richardson estimate with its observed order")
+    core_fractions: list[Annotated[Number, Field(gt=0.0, le=0.25)]] = Field(
+        [0.02, 0.1], description="vortex-core fractions the critical case runs on, at the "
+        "study's refinement")
+
+    @model_validator(mode="after")
+    def _distinct(self) -> "MeshConvergenceSpec":
+        if len(set(self.refinements)) != len(self.refinements):
+            raise ValueError("refinements: each factor once")
+        return self
+
+
 class OutputsSpec(Strict):
     tables: list[Literal["csv", "parquet"]] = Field(["csv", "parquet"],
                                                     description="table formats")
@@ -412,6 +443,9 @@ class OutputsSpec(Strict):
     convergence_modes: Count | None = Field(
         None, description="re-run the case with the lowest flutter speed on this many modes "
         "(more than settings.n_modes) and report how the critical speed changes")
+    convergence_mesh: MeshConvergenceSpec | None = Field(
+        None, description="re-run the case with the lowest flutter speed on refined meshes "
+        "and other vortex cores; mesh_convergence.csv with a Richardson estimate")
 
 
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
@@ -467,6 +501,22 @@ def _valid(data: dict, overrides: dict, source: str) -> bool:
     return True
 
 
+def _check_settings_clearance(model: LoadedModel, analysis, document: YamlDocument) -> None:
+    """Every stabilizer setting the study visits must give a lattice whose surfaces neither
+    cross nor graze: refused before anything runs, naming the setting."""
+    settings = getattr(analysis, "phi_st_deg", None)
+    if settings is None or not any(s.setting is not None for s in model.geometry.surfaces):
+        return
+    names = tuple(s.name for s in model.geometry.surfaces if s.setting is not None)
+    for value in sorted(set(settings if isinstance(settings, list) else [settings])):
+        try:
+            check_geometry_clearance(model.geometry.with_setting_angle(names,
+                                                                       math.radians(value)))
+        except InputError as error:
+            raise document.error(f"at phi_st = {value:g} deg: {error.message}",
+                                 ("analysis", "phi_st_deg")) from None
+
+
 def load_study(path: str | Path) -> LoadedStudy:
     """Load and validate a study file, its model and its overrides."""
     document = YamlDocument(path)
@@ -498,9 +548,12 @@ def load_study(path: str | Path) -> LoadedStudy:
                                  f"{', '.join(sorted(known)) or 'none'})",
                                  ("analysis", "deflections_deg", name))
     check = spec.outputs.convergence_modes
-    if check is not None and analysis.kind not in ("flutter", "envelope", "sweep"):
-        raise document.error(f"a {analysis.kind} analysis has no flutter case to check",
-                             ("outputs", "convergence_modes"))
+    for name in ("convergence_modes", "convergence_mesh"):
+        kinds = ("flutter", "envelope", "sweep") + (("sizing",) if name == "convergence_mesh"
+                                                    else ())
+        if getattr(spec.outputs, name) is not None and analysis.kind not in kinds:
+            raise document.error(f"a {analysis.kind} analysis has no flutter case to check",
+                                 ("outputs", name))
     if check is not None and check <= spec.settings.n_modes:
         raise document.error(f"expected more modes than settings.n_modes = "
                              f"{spec.settings.n_modes}", ("outputs", "convergence_modes"))
@@ -565,5 +618,6 @@ def load_study(path: str | Path) -> LoadedStudy:
                 s.setting is not None for s in model.geometry.surfaces):
             raise document.error("phi_st_deg needs a surface with a `setting` in the model",
                                  ("analysis", "phi_st_deg"))
+    _check_settings_clearance(model, analysis, document)
     return LoadedStudy(path=str(path), spec=spec, model=model, model_data=copy.deepcopy(data),
                        model_path=str(model_path))
