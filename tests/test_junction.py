@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 import yaml
 
-from tdesign import (ControlSurface, FlightCondition, Geometry, LiftingSurface, PanelLayout,
+from tdesign import (FlightCondition, Geometry, LiftingSurface, PanelLayout,
                      ReferenceValues, Section, mirrored_pair, steady_analysis)
 from tdesign.aero.analysis import check_geometry_clearance
 from tdesign.aero.clearance import clearance_problems

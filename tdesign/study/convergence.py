@@ -19,15 +19,18 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import brentq
 
+from ..geometry.mesh import mesh_geometry
 from .cases import Case, case_payload
 from .executors import run_cases
+from .model_file import mesh_variant, model_from_data
+from .overrides import apply_overrides
 from .study_file import LoadedStudy
 
 
 def richardson(refinements, values) -> tuple[float | None, float | None]:
     """Richardson estimate and observed order from the three finest of ``refinements``
-    (mesh factors, any ratios) and their ``values``; ``(None, None)`` when the changes are not
-    monotone (no asymptotic range) or fewer than three values are given.
+    (mesh factors, any ratios) and their ``values``; ``(None, None)`` when the changes change
+    sign or do not shrink (no asymptotic range), or fewer than three values are given.
 
     ``V(h) = V_inf + C h^p`` with ``h = 1 / refinement``; ``p`` solves
     ``(V1 - V2) / (V2 - V3) = (h1^p - h2^p) / (h2^p - h3^p)``.
@@ -122,9 +125,6 @@ def _study_core(study: LoadedStudy) -> float:
 
 
 def _panels(study: LoadedStudy, refinement: float) -> int:
-    from ..geometry.mesh import mesh_geometry
-    from .model_file import mesh_variant, model_from_data
-
     data = mesh_variant(study.model_data, refinement)
     return mesh_geometry(model_from_data(data, study.model_path).geometry).n_panels
 
@@ -173,7 +173,7 @@ def check_mesh_convergence(study: LoadedStudy, out: Path, cases: list[Case], fin
                  "panels": None, "core_fraction": own_core, "flutter_speed_mps": limit,
                  "flutter_frequency_hz": None, "critical_mode": None,
                  "change_pct": None if limit is None else 100 * (limit / speed - 1),
-                 "status": "ok" if limit is not None else "not_monotone",
+                 "status": "ok" if limit is not None else "no_asymptotic_range",
                  "observed_order": order,
                  "mesh_error_pct": None if limit is None else 100 * (speed / limit - 1)})
     path = out / "mesh_convergence.csv"
@@ -206,7 +206,10 @@ def mesh_convergence_lines(table: pd.DataFrame) -> list[str]:
                  f"{extrapolated.observed_order:.2g}): mesh error of the study's value "
                  f"{extrapolated.mesh_error_pct:+.2f} %")
     else:
-        line += "; no Richardson estimate (the changes are not monotone)"
+        finest = meshes.flutter_speed_mps.to_numpy(dtype=float)[-2:]
+        line += ("; no Richardson estimate: the changes do not shrink from one refinement to "
+                 "the next (no asymptotic range), the two finest differ by "
+                 f"{100 * abs(finest[1] / finest[0] - 1):.2f} %")
     lines = [line]
     if len(cores) > 1:
         values = cores.flutter_speed_mps.to_numpy(dtype=float)
@@ -225,8 +228,6 @@ def check_sizing_mesh_convergence(study: LoadedStudy, out: Path, cases: list[Cas
     clears its requirement on a refined lattice.  Writes ``sizing_mesh_convergence.csv`` (one
     row per run and refinement, then a ``richardson`` row per run) with the margin on each
     lattice."""
-    from .overrides import apply_overrides
-
     spec = study.spec.outputs.convergence_mesh
     analysis = study.spec.analysis
     rows = []
@@ -275,7 +276,7 @@ def check_sizing_mesh_convergence(study: LoadedStudy, out: Path, cases: list[Cas
                      "flutter_speed_mps": limit, "required_speed_mps": required,
                      "margin_pct": None if limit is None else 100 * (limit / required - 1),
                      "meets": None if limit is None else bool(limit >= required),
-                     "status": "ok" if limit is not None else "not_monotone",
+                     "status": "ok" if limit is not None else "no_asymptotic_range",
                      "observed_order": order})
     if not rows:
         return []
