@@ -35,3 +35,9 @@ settings:
   n_modes: 16
 executor:
   workers: 2
+outputs:
+  # the optimum of every front point at its active points on the front's lattice, twice and
+  # four times the panels and on 32 modes: does it still clear its requirement?
+  convergence_mesh:
+    refinements: [1, 2, 4]
+  convergence_modes: 32

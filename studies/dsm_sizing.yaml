@@ -34,7 +34,9 @@ settings:
 executor:
   workers: 2
 outputs:
-  # every optimum at its critical point on the sizing's lattice, twice and four times the
-  # panels (the envelope's converged lattice): does it still clear the requirement?
+  # every optimum at its active points on the sizing's lattice, twice and four times the
+  # panels (the envelope's converged lattice) and on 32 modes: does it still clear the
+  # requirement?
   convergence_mesh:
     refinements: [1, 2, 4]
+  convergence_modes: 32

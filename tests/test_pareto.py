@@ -4,6 +4,7 @@ the reference T-tail, independent re-evaluation, Dask, interruption and bad inpu
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -240,3 +241,27 @@ def test_bad_pareto_input_is_one_line_naming_the_field(change, field, tmp_path, 
     error = capsys.readouterr().err.strip()
     assert "\n" not in error and "Traceback" not in error
     assert str(path) in error and f": {field}: " in error, error
+
+
+def test_every_front_point_is_checked_on_a_refined_lattice_and_basis(front_run, tmp_path):
+    """``outputs.convergence_mesh`` and ``convergence_modes`` on a Pareto study: the run that
+    stands for each front point, at each of its active points, on its own lattice (where it
+    is the sizing's speed), a refined one and a larger basis; nothing of the front is
+    recomputed."""
+    path, out = front_run
+    study = yaml.safe_load(path.read_text())
+    study["outputs"] = {"convergence_mesh": {"refinements": [1, 2]}, "convergence_modes": 12}
+    checked = tmp_path / "checked.yaml"
+    checked.write_text(yaml.safe_dump(study))
+    shutil.copytree(out, tmp_path / "out")
+    assert main(["run", str(checked), "--out", str(tmp_path / "out")]) == 0
+    table = pd.read_csv(tmp_path / "out" / "sizing_mesh_convergence.csv")
+    front = pd.read_csv(out / "pareto.csv")
+    assert set(table.run) == {f"{sweep}_{k}" for sweep, points in front.groupby("sweep")
+                              for k in range(len(points))}
+    own = table[(table.kind == "refinement") & (table.refinement == 1.0)]
+    np.testing.assert_allclose(own.flutter_speed_mps, own.sizing_speed_mps, rtol=2e-3)
+    assert set(table.kind) == {"refinement", "modes", "richardson"}
+    assert (table[table.kind == "modes"].n_modes == 12).all()
+    report = (tmp_path / "out" / "report.md").read_text()
+    assert "optimum at its active points" in report

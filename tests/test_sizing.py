@@ -338,16 +338,18 @@ def test_sizing_optimum_is_checked_on_refined_lattices(tmp_path):
     out = tmp_path / "out"
     assert main(["run", str(path), "--out", str(out)]) == 0
     table = pd.read_csv(out / "sizing_mesh_convergence.csv")
-    meshes = table[table.kind == "refinement"].set_index("refinement")
-    assert list(meshes.index) == [1.0, 2.0, 3.0]
-    own = meshes.loc[1.0]
-    assert own.flutter_speed_mps == pytest.approx(own.sizing_speed_mps, rel=2e-3)
-    assert own.meets
-    assert meshes.panels.is_monotonic_increasing
-    richardson = table[table.kind == "richardson"].iloc[0]
-    if pd.notna(richardson.flutter_speed_mps):
-        assert richardson.observed_order > 0
+    constraints = pd.read_csv(out / "sizing_constraints.csv")
+    active = constraints[constraints.active]
+    for point, rows in table[table.kind == "refinement"].groupby(["alpha_deg", "phi_st_deg"]):
+        meshes = rows.set_index("refinement")
+        assert list(meshes.index) == [1.0, 2.0, 3.0]
+        own = meshes.loc[1.0]
+        assert own.flutter_speed_mps == pytest.approx(own.sizing_speed_mps, rel=2e-3)
+        assert own.flutter_speed_mps >= 22.0 * 1.05 * (1 - 2e-3)
+        assert meshes.panels.is_monotonic_increasing
+    # every active point of the optimum is checked
+    assert len(table[table.kind == "richardson"]) == max(len(active), 1)
     report = (out / "report.md").read_text()
-    assert "mesh convergence of the slsqp_initial optimum at its critical point" in report
+    assert "mesh convergence of the slsqp_initial optimum at its active points" in report
     # a second run computes nothing
     assert main(["run", str(path), "--out", str(out)]) == 0

@@ -24,6 +24,7 @@ from .cases import Case, case_payload
 from .executors import run_cases
 from .model_file import mesh_variant, model_from_data
 from .overrides import apply_overrides
+from .pareto import best_run, runs_by_point
 from .study_file import LoadedStudy
 
 
@@ -109,12 +110,9 @@ def check_modal_convergence(study: LoadedStudy, out: Path, cases: list[Case],
 
 
 def mesh_convergence_runs(study: LoadedStudy) -> int:
-    """How many cases the mesh check adds (for progress reports)."""
+    """How many cases the mesh check of a flutter, envelope or sweep study adds."""
     spec = study.spec.outputs.convergence_mesh
     own = study.spec.settings.mesh_refinement
-    if study.spec.analysis.kind == "sizing":
-        runs = len(study.spec.analysis.drivers) + len(study.spec.analysis.deformed_drivers)
-        return runs * len(set(spec.refinements) | {own})
     return (sum(r != own for r in spec.refinements)
             + sum(c != _study_core(study) for c in spec.core_fractions))
 
@@ -220,64 +218,88 @@ def mesh_convergence_lines(table: pd.DataFrame) -> list[str]:
     return lines
 
 
+def _optima(study: LoadedStudy, cases: list[Case], finished: dict) -> list[tuple]:
+    """``(label, case, outputs)`` of every optimum to check: each sizing run, or the run that
+    stands for each point of a Pareto front."""
+    records = {finished[c.key]["key"]: c for c in cases}
+    if study.spec.analysis.kind == "sizing":
+        return [(f"{o['driver']}_{o['geometry']}", c, o) for c in cases
+                if (o := finished[c.key].get("outputs") or {}).get("points")]
+    optima = []
+    for (sweep, point), group in runs_by_point([finished[c.key] for c in cases]).items():
+        record = best_run(group)
+        if record is not None and (record.get("outputs") or {}).get("points"):
+            optima.append((f"{sweep}_{point}", records[record["key"]], record["outputs"]))
+    return optima
+
+
 def check_sizing_mesh_convergence(study: LoadedStudy, out: Path, cases: list[Case],
                                   finished: dict, store, workers, scheduler,
                                   on_result) -> list[Path]:
-    """Every sizing run's optimum at its critical envelope point, through the flutter analysis
-    on each refinement of ``outputs.convergence_mesh``: an optimum counts only if it still
-    clears its requirement on a refined lattice.  Writes ``sizing_mesh_convergence.csv`` (one
-    row per run and refinement, then a ``richardson`` row per run) with the margin on each
-    lattice."""
+    """Every optimum of a sizing study (each run) or a Pareto study (the run of each front
+    point) at its active envelope points (those whose constraint binds; the critical point if
+    none does), through the flutter analysis on each refinement of
+    ``outputs.convergence_mesh`` and, with ``outputs.convergence_modes``, on that many modes:
+    an optimum counts only if it still clears its requirement on a refined model, where another
+    active point may become the critical one.  Writes ``sizing_mesh_convergence.csv``: one row
+    per optimum, point and lattice (``kind`` refinement, or modes), then a ``richardson`` row
+    per optimum and point, with the margin on each."""
     spec = study.spec.outputs.convergence_mesh
+    modes = study.spec.outputs.convergence_modes
     analysis = study.spec.analysis
     rows = []
-    for case in cases:
-        record = finished[case.key]
-        outputs = record.get("outputs") or {}
-        if not outputs.get("points"):
-            continue
+    for run, case, outputs in _optima(study, cases, finished):
         critical = min(outputs["points"], key=lambda p: p["optimum_speed_mps"])
+        checked = [p for p in outputs["points"] if p.get("active")] or [critical]
         required = outputs["required_speed_mps"]
-        run = f"{outputs['driver']}_{outputs['geometry']}"
-        parameters = {"alpha_deg": critical["alpha_deg"], "beta_deg": 0.0,
-                      "phi_st_deg": critical["phi_st_deg"], "geometry": outputs["geometry"],
-                      "linearization": analysis.linearization, "deflections_deg": {}}
         top = analysis.speed_max_mps or 1.5 * required
         settings = {**study.spec.settings.model_dump(mode="json"), "speed_max_mps": top,
                     "speed_min_mps": None, "n_speeds": max(analysis.n_speeds, 40)}
-        values = []
-        for refinement in sorted(set(spec.refinements)
-                                 | {study.spec.settings.mesh_refinement}):
-            payload = {"model_data": apply_overrides(study.model_data, outputs["overrides"]),
-                       "model_path": study.model_path, "kind": "flutter",
-                       "parameters": parameters, "overrides": {},
-                       "settings": {**settings, "mesh_refinement": refinement},
-                       "index": case.index, "model_hash": study.model_hash, "checkpoint": None,
-                       "key": hashlib.sha256(f"{case.key}:optimum:mesh={refinement:g}"
-                                             .encode()).hexdigest()[:32]}
-            if payload["key"] not in finished:
-                run_cases([payload], 1, scheduler, on_result, finished=finished)
-            check = finished[payload["key"]]
-            speed = (check.get("outputs") or {}).get("flutter_speed_mps")
-            values.append((refinement, speed))
-            rows.append({"run": run, "alpha_deg": critical["alpha_deg"],
-                         "phi_st_deg": critical["phi_st_deg"], "kind": "refinement",
-                         "refinement": refinement, "panels": _panels(study, refinement),
-                         "sizing_speed_mps": critical["optimum_speed_mps"],
-                         "flutter_speed_mps": speed, "required_speed_mps": required,
-                         "margin_pct": None if speed is None else 100 * (speed / required - 1),
-                         "meets": None if speed is None else bool(speed >= required),
-                         "status": check["status"], "observed_order": None})
-        limit, order = richardson(*zip(*values)) if len(values) >= 3 else (None, None)
-        rows.append({"run": run, "alpha_deg": critical["alpha_deg"],
-                     "phi_st_deg": critical["phi_st_deg"], "kind": "richardson",
-                     "refinement": math.inf, "panels": None,
-                     "sizing_speed_mps": critical["optimum_speed_mps"],
-                     "flutter_speed_mps": limit, "required_speed_mps": required,
-                     "margin_pct": None if limit is None else 100 * (limit / required - 1),
-                     "meets": None if limit is None else bool(limit >= required),
-                     "status": "ok" if limit is not None else "no_asymptotic_range",
-                     "observed_order": order})
+        data = apply_overrides(study.model_data, outputs["overrides"])
+        own = study.spec.settings.mesh_refinement
+        refinements = sorted(set(spec.refinements if spec else []) | {own})
+        for point in checked:
+            parameters = {"alpha_deg": point["alpha_deg"], "beta_deg": 0.0,
+                          "phi_st_deg": point["phi_st_deg"], "geometry": outputs["geometry"],
+                          "linearization": analysis.linearization, "deflections_deg": {}}
+            where = {"run": run, "alpha_deg": round(point["alpha_deg"], 9),
+                     "phi_st_deg": round(point["phi_st_deg"], 9),
+                     "sizing_speed_mps": point["optimum_speed_mps"],
+                     "required_speed_mps": required}
+            suffix = "" if point is critical else f":point={point['point']}"
+            lattices = [("refinement", r, {"mesh_refinement": r},
+                         f"{case.key}:optimum:mesh={r:g}{suffix}") for r in refinements]
+            if modes:
+                lattices.append(("modes", own, {"n_modes": modes},
+                                 f"{case.key}:optimum:modes={modes}{suffix}"))
+            values = []
+            for kind, refinement, change, tag in lattices:
+                payload = {"model_data": data, "model_path": study.model_path,
+                           "kind": "flutter", "parameters": parameters, "overrides": {},
+                           "settings": {**settings, **change}, "index": case.index,
+                           "model_hash": study.model_hash, "checkpoint": None,
+                           "key": hashlib.sha256(tag.encode()).hexdigest()[:32]}
+                if payload["key"] not in finished:
+                    run_cases([payload], 1, scheduler, on_result, finished=finished)
+                check = finished[payload["key"]]
+                speed = (check.get("outputs") or {}).get("flutter_speed_mps")
+                if kind == "refinement":
+                    values.append((refinement, speed))
+                rows.append({**where, "kind": kind, "refinement": refinement,
+                             "n_modes": payload["settings"]["n_modes"],
+                             "panels": _panels(study, refinement), "flutter_speed_mps": speed,
+                             "margin_pct": None if speed is None
+                             else 100 * (speed / required - 1),
+                             "meets": None if speed is None else bool(speed >= required),
+                             "status": check["status"], "observed_order": None})
+            limit, order = richardson(*zip(*values)) if len(values) >= 3 else (None, None)
+            rows.append({**where, "kind": "richardson", "refinement": math.inf,
+                         "n_modes": study.spec.settings.n_modes, "panels": None,
+                         "flutter_speed_mps": limit,
+                         "margin_pct": None if limit is None else 100 * (limit / required - 1),
+                         "meets": None if limit is None else bool(limit >= required),
+                         "status": "ok" if limit is not None else "no_asymptotic_range",
+                         "observed_order": order})
     if not rows:
         return []
     path = out / "sizing_mesh_convergence.csv"
@@ -286,27 +308,32 @@ def check_sizing_mesh_convergence(study: LoadedStudy, out: Path, cases: list[Cas
 
 
 def sizing_mesh_lines(table: pd.DataFrame) -> list[str]:
-    """One report line per sizing run: its optimum's critical point on every lattice."""
+    """One report line per sizing run: its optimum at each active point on every lattice, and
+    whether it meets the requirement on all of them (verified) or not."""
     lines = []
     for run, rows in table.groupby("run", sort=False):
-        meshes = rows[rows.kind == "refinement"]
-        extrapolated = rows[rows.kind == "richardson"].iloc[0]
-        first = rows.iloc[0]
+        meshes = rows[rows.kind.isin(["refinement", "modes"])]
+        required = rows.required_speed_mps.iloc[0]
 
-        def margin(row) -> str:
-            return ("no flutter" if pd.isna(row.flutter_speed_mps) else
-                    f"{row.flutter_speed_mps:.4g} m/s ({row.margin_pct:+.2f} %)")
+        def speed(value, margin) -> str:
+            return ("no flutter" if pd.isna(value) else f"{value:.4g} m/s ({margin:+.2f} %)")
 
-        line = (f"mesh convergence of the {run} optimum at its critical point (alpha "
-                f"{first.alpha_deg:g}, phi_st {first.phi_st_deg:g} deg; required "
-                f"{first.required_speed_mps:.4g} m/s): "
-                + ", ".join(f"x{r.refinement:g} {margin(r)}" for r in meshes.itertuples()))
-        if pd.notna(extrapolated.flutter_speed_mps):
-            line += (f"; Richardson {margin(extrapolated)}, observed order "
-                     f"{extrapolated.observed_order:.2g}")
-        failed = meshes[meshes.meets == False]   # noqa: E712 (pandas column of bools/None)
-        line += ("; meets the requirement on every lattice" if failed.empty else
-                 "; NOT verified: misses it on " + ", ".join(f"x{r:g}" for r in
-                                                           failed.refinement))
-        lines.append(line)
+        parts = []
+        for (alpha, phi), point in meshes.groupby(["alpha_deg", "phi_st_deg"], sort=False):
+            extrapolated = rows[(rows.kind == "richardson") & (rows.alpha_deg == alpha)
+                                & (rows.phi_st_deg == phi)].iloc[0]
+            text = (f"alpha {alpha:+g} / phi_st {phi:+g} deg: " + ", ".join(
+                (f"x{r.refinement:g}" if r.kind == "refinement" else f"{r.n_modes} modes")
+                + f" {speed(r.flutter_speed_mps, r.margin_pct)}" for r in point.itertuples()))
+            if pd.notna(extrapolated.flutter_speed_mps):
+                text += (f", Richardson {speed(extrapolated.flutter_speed_mps, extrapolated.margin_pct)}"
+                         f" (order {extrapolated.observed_order:.2g})")
+            parts.append(text)
+        failed = meshes[meshes.meets == False]   # noqa: E712 (a column of bools and None)
+        verdict = ("verified: meets the requirement on every lattice and basis" if failed.empty
+                   else "NOT verified: misses it on " + ", ".join(sorted(
+                       {f"x{r.refinement:g}" if r.kind == "refinement" else f"{r.n_modes} modes"
+                        for r in failed.itertuples()})))
+        lines.append(f"mesh convergence of the {run} optimum at its active points (required "
+                     f"{required:.4g} m/s): " + "; ".join(parts) + f" -- {verdict}")
     return lines

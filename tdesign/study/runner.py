@@ -74,6 +74,9 @@ class Progress:
 
     def __call__(self, record: dict) -> None:
         self.done += 1
+        # checks whose number is known only once the cases have run (the optima's active
+        # points) extend the count
+        self.total = max(self.total, self.done)
         elapsed = time.perf_counter() - self.start
         eta = elapsed / self.done * (self.total - self.done)
         self.stream.write(f"  [{self.done:>{len(str(self.total))}}/{self.total}] "
@@ -126,17 +129,23 @@ def run_study(study: LoadedStudy, output_dir: str | Path, *, workers: int | None
                   finished=finished)
     table = pd.DataFrame([case_row(case, finished[case.key]) for case in cases])
     files = write_tables(study, out, table, [finished[c.key] for c in cases])
-    if study.spec.outputs.convergence_modes:
-        if isinstance(report, Progress):
-            report.total += 1
-        files.extend(check_modal_convergence(study, out, cases, finished, store, workers,
-                                             scheduler, on_result))
-    if study.spec.outputs.convergence_mesh:
-        check = (check_sizing_mesh_convergence if study.spec.analysis.kind == "sizing"
-                 else check_mesh_convergence)
-        if isinstance(report, Progress):
-            report.total += mesh_convergence_runs(study)
-        files.extend(check(study, out, cases, finished, store, workers, scheduler, on_result))
+    outputs = study.spec.outputs
+    if study.spec.analysis.kind in ("sizing", "pareto"):
+        # the optima: each at its active points on refined lattices and a larger basis
+        if outputs.convergence_mesh or outputs.convergence_modes:
+            files.extend(check_sizing_mesh_convergence(study, out, cases, finished, store,
+                                                       workers, scheduler, on_result))
+    else:
+        if outputs.convergence_modes:
+            if isinstance(report, Progress):
+                report.total += 1
+            files.extend(check_modal_convergence(study, out, cases, finished, store, workers,
+                                                 scheduler, on_result))
+        if outputs.convergence_mesh:
+            if isinstance(report, Progress):
+                report.total += mesh_convergence_runs(study)
+            files.extend(check_mesh_convergence(study, out, cases, finished, store, workers,
+                                                scheduler, on_result))
     if study.spec.analysis.kind == "calibration":
         files.append(write_calibrated_model(study, out, finished[cases[0].key]))
     if study.spec.analysis.kind == "sizing":

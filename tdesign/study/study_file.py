@@ -482,7 +482,10 @@ class LoadedStudy:
 
     @property
     def study_hash(self) -> str:
-        return _digest(self.spec.model_dump(mode="json"))
+        """What the stored cases depend on: everything but ``outputs`` (formats, figures and
+        the convergence checks, whose re-runs are cases with keys of their own), so adding a
+        check to a finished study reuses its cases."""
+        return _digest(self.spec.model_dump(mode="json", exclude={"outputs"}))
 
     @property
     def model_hash(self) -> str:
@@ -549,8 +552,7 @@ def load_study(path: str | Path) -> LoadedStudy:
                                  ("analysis", "deflections_deg", name))
     check = spec.outputs.convergence_modes
     for name in ("convergence_modes", "convergence_mesh"):
-        kinds = ("flutter", "envelope", "sweep") + (("sizing",) if name == "convergence_mesh"
-                                                    else ())
+        kinds = ("flutter", "envelope", "sweep", "sizing", "pareto")
         if getattr(spec.outputs, name) is not None and analysis.kind not in kinds:
             raise document.error(f"a {analysis.kind} analysis has no flutter case to check",
                                  ("outputs", name))
