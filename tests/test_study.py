@@ -109,8 +109,26 @@ def test_rerun_reuses_every_case_and_a_changed_study_is_refused(tmp_path, capsys
     changed = write_study(tmp_path, {**ENVELOPE, "alpha_deg": [0.0, 2.0]})
     assert main(["run", str(changed), "--out", str(out)]) == 2
     assert "changed" in capsys.readouterr().err
+    # --fresh discards the store's own files and nothing else
+    keep = out / "cases" / "notes.txt"
+    keep.write_text("mine")
     assert main(["run", str(changed), "--out", str(out), "--fresh"]) == 0
     assert sorted(pd.read_csv(out / "results.csv").alpha_deg.unique()) == [0.0, 2.0]
+    assert keep.read_text() == "mine"
+    assert len(list((out / "cases").glob("*.json"))) == len(pd.read_csv(out / "results.csv"))
+
+
+def test_a_cases_folder_tdesign_did_not_write_is_never_used_or_deleted(tmp_path, capsys):
+    user = tmp_path / "userdir"
+    (user / "cases").mkdir(parents=True)
+    (user / "cases" / "important.txt").write_text("do not delete")
+    path = write_study(tmp_path, ENVELOPE)
+    for extra in ([], ["--fresh"]):
+        assert main(["run", str(path), "--out", str(user), *extra]) == 2
+        error = capsys.readouterr().err.strip()
+        assert "no tdesign manifest" in error and len(error.splitlines()) == 1
+    assert (user / "cases" / "important.txt").read_text() == "do not delete"
+    assert sorted(p.name for p in user.rglob("*")) == ["cases", "important.txt"]
 
 
 def test_a_study_killed_mid_run_resumes_without_recomputing(tmp_path):

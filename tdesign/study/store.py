@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 import tempfile
 from collections.abc import MutableMapping
 from pathlib import Path
@@ -47,13 +46,39 @@ class ResultsStore:
                 raise InputError(f"the {' and '.join(changed)} changed since the results in "
                                  "this folder were computed: re-run with --fresh to discard "
                                  "them, or use another --out folder", file=str(self.directory))
+        if self.cases_dir.exists() and not self._owned():
+            # a `cases/` folder that no tdesign run made: never write into it, never delete it
+            raise InputError("this folder has a cases/ folder but no tdesign manifest "
+                             "(manifest.json): it was not written by `tdesign run`, so its "
+                             "cases are neither used nor deleted; choose another --out folder",
+                             file=str(self.directory))
         if fresh and self.cases_dir.exists():
-            shutil.rmtree(self.cases_dir)
+            self._discard()
         self.cases_dir.mkdir(parents=True, exist_ok=True)
         _atomic_write(self.manifest_path, json.dumps({
             "study": study_name, "study_hash": study_hash, "model_hash": model_hash,
             "tdesign_version": __version__}, indent=2) + "\n")
         _atomic_write(self.directory / "study.yaml", study_text)
+
+    def _owned(self) -> bool:
+        """Whether the folder carries a manifest that ``tdesign run`` wrote."""
+        try:
+            manifest = json.loads(self.manifest_path.read_text())
+        except (OSError, json.JSONDecodeError):
+            return False
+        return isinstance(manifest, dict) and {"study_hash", "model_hash",
+                                               "tdesign_version"} <= set(manifest)
+
+    def _discard(self) -> None:
+        """Delete the files the store writes (case records, evaluation logs, their temporary
+        files) and nothing else: a file a user put there stays."""
+        for path in self.cases_dir.iterdir():
+            name = path.name
+            ours = path.is_file() and (
+                name.endswith(".json") or name.endswith(".evaluations.jsonl")
+                or (name.startswith(".") and name.endswith(".tmp")))
+            if ours:
+                path.unlink()
 
     def finished(self) -> dict[str, dict]:
         """Finished case records by key (unreadable partial files are ignored)."""
