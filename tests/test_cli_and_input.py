@@ -148,3 +148,22 @@ def test_yaml_is_loaded_safely(tmp_path, capsys):
     path.write_text("name: !!python/object/apply:os.system ['echo pwned']\n" + GOOD_SURFACE)
     assert main(["aero", str(path)]) == 2
     assert "malformed YAML" in capsys.readouterr().err
+
+
+def test_an_alias_bomb_and_duplicate_keys_are_refused_in_one_line(tmp_path, capsys):
+    """A 400-byte 'billion laughs' file used to hang `tdesign aero`; a repeated key was
+    silently overwritten by the later one."""
+    lines = ['a: &a ["x","x","x","x","x","x","x","x","x"]']
+    for previous, name in zip("abcdefgh", "bcdefghi"):
+        lines.append(f"{name}: &{name} [" + ",".join([f"*{previous}"] * 9) + "]")
+    bomb = tmp_path / "bomb.yaml"
+    bomb.write_text("\n".join(lines) + "\n")
+    assert len(bomb.read_bytes()) < 500
+    assert main(["aero", str(bomb)]) == 2
+    error = capsys.readouterr().err.strip()
+    assert "alias bomb" in error and str(bomb) in error and len(error.splitlines()) == 1
+    duplicate = tmp_path / "duplicate.yaml"
+    duplicate.write_text(WING.read_text() + "name: another\n")
+    assert main(["aero", str(duplicate)]) == 2
+    error = capsys.readouterr().err.strip()
+    assert "duplicate key 'name' (first on line" in error and len(error.splitlines()) == 1

@@ -33,17 +33,43 @@ _SafeLoader.add_implicit_resolver(
 FieldPath = tuple[Any, ...]
 
 
-def _line_index(node: yaml.Node, path: FieldPath, lines: dict[FieldPath, int]) -> None:
-    lines[path] = node.start_mark.line + 1
+MAX_FILE_BYTES = 10_000_000
+# nodes of the document with every alias expanded: a real model file has a few thousand; a
+# "billion laughs" file of a few hundred bytes expands to billions and would hang the loader
+MAX_EXPANDED_NODES = 200_000
+
+
+class _Budget:
+    def __init__(self, path: str) -> None:
+        self.left, self.path = MAX_EXPANDED_NODES, path
+
+    def spend(self, node: yaml.Node) -> None:
+        self.left -= 1
+        if self.left < 0:
+            raise InputError(f"more than {MAX_EXPANDED_NODES} values once its aliases are "
+                             "expanded (an alias bomb?); expected a plain model or study file",
+                             file=self.path, line=node.start_mark.line + 1)
+
+
+def _line_index(node: yaml.Node, path: FieldPath, lines: dict[FieldPath, int],
+                budget: _Budget) -> None:
+    """Line of every field path; refuses duplicate keys and alias expansion past the budget."""
+    budget.spend(node)
+    lines.setdefault(path, node.start_mark.line + 1)
     if isinstance(node, yaml.MappingNode):
+        seen: dict = {}
         for key_node, value_node in node.value:
             key = key_node.value
-            lines[path + (key,)] = key_node.start_mark.line + 1
-            _line_index(value_node, path + (key,), lines)
+            if key in seen:
+                raise InputError(f"duplicate key {key!r} (first on line {seen[key]})",
+                                 file=budget.path, line=key_node.start_mark.line + 1,
+                                 field=format_field_path(path + (key,)))
+            seen[key] = key_node.start_mark.line + 1
+            _line_index(value_node, path + (key,), lines, budget)
             lines[path + (key,)] = key_node.start_mark.line + 1
     elif isinstance(node, yaml.SequenceNode):
         for index, item in enumerate(node.value):
-            _line_index(item, path + (index,), lines)
+            _line_index(item, path + (index,), lines, budget)
 
 
 def format_field_path(path: FieldPath) -> str:
@@ -66,9 +92,11 @@ class YamlDocument:
         except (OSError, UnicodeDecodeError) as error:
             raise InputError(f"cannot read the file ({error.__class__.__name__})",
                              file=self.path) from None
+        if len(text) > MAX_FILE_BYTES:
+            raise InputError(f"file of {len(text)} characters; expected at most "
+                             f"{MAX_FILE_BYTES}", file=self.path)
         try:
             node = yaml.compose(text, Loader=_SafeLoader)
-            self.data = yaml.load(text, Loader=_SafeLoader)
         except yaml.YAMLError as error:
             mark = getattr(error, "problem_mark", None)
             problem = getattr(error, "problem", None) or str(error).splitlines()[0]
@@ -76,7 +104,12 @@ class YamlDocument:
                              line=None if mark is None else mark.line + 1) from None
         self.lines: dict[FieldPath, int] = {}
         if node is not None:
-            _line_index(node, (), self.lines)
+            # before anything is built from it: duplicate keys and alias bombs refused
+            _line_index(node, (), self.lines, _Budget(self.path))
+        try:
+            self.data = yaml.load(text, Loader=_SafeLoader)
+        except yaml.YAMLError as error:   # pragma: no cover (compose found it already)
+            raise InputError(f"malformed YAML: {error}", file=self.path) from None
         if not isinstance(self.data, dict):
             raise InputError("expected a mapping of fields at the top level", file=self.path,
                              line=1)
