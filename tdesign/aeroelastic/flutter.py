@@ -139,9 +139,16 @@ class FlutterResult:
                 "message": self.message, **self.extra}
 
 
+def _growth(values: np.ndarray) -> float:
+    """Largest real part of the roots (2n,) less a relative round-off margin: an undamped
+    system sits exactly on the imaginary axis below flutter, and round-off must not count as
+    instability.  > 0: some root, oscillatory or real, is unstable."""
+    return float((values.real - 1e-9 * np.abs(values)).max()) if values.size else -1.0
+
+
 def _unstable(values: np.ndarray) -> bool:
     """Any root, oscillatory or real, in the right half-plane (beyond round-off)."""
-    return bool(np.any(values.real - 1e-9 * np.abs(values) > 0.0))
+    return _growth(values) > 0.0
 
 
 def _from_stable(speeds: np.ndarray, omega: np.ndarray, zeta: np.ndarray,
@@ -245,13 +252,9 @@ def flutter_search(omega: np.ndarray, zeta: np.ndarray | float, aero_at: AeroAt,
 
     table = pd.DataFrame(rows)
 
-    # An undamped system sits exactly on the imaginary axis below flutter: round-off must not
-    # count as instability, so growth is measured against a relative margin.
     def growth(values: np.ndarray) -> float:
-        oscillatory = values[np.abs(values.imag) > omega_min]
-        if not oscillatory.size:
-            return -1.0
-        return float((oscillatory.real - 1e-9 * np.abs(oscillatory)).max())
+        """:func:`_growth` of the oscillatory roots only (flutter, not divergence)."""
+        return _growth(values[np.abs(values.imag) > omega_min])
 
     def refine(function, low: float, high: float) -> float:
         try:
@@ -279,15 +282,14 @@ def flutter_search(omega: np.ndarray, zeta: np.ndarray | float, aero_at: AeroAt,
 
     def any_growth(u: float) -> float:
         cq, cqdot = aero_at(u)
-        values = root_values(omega, zeta, cq, cqdot)
-        return float((values.real - 1e-9 * np.abs(values)).max())
+        return _growth(root_values(omega, zeta, cq, cqdot))
 
     flutter_speed = frequency = branch = participation = None
     unstable_from_zero = False
     for index, (speed, values, vectors) in enumerate(history):
         # bracket on any root in the right half-plane: an oscillatory pair that went unstable
         # between two grid speeds may have split into real roots by the next one
-        if float((values.real - 1e-9 * np.abs(values)).max()) > 0.0:
+        if _unstable(values):
             # unstable at the first speed only when no speed is stable (see _from_stable)
             unstable_from_zero = index == 0
             onset = speed if index == 0 else refine(any_growth, history[index - 1][0], speed)

@@ -138,9 +138,9 @@ class LinearisationBase:
         the lattice rebuilt on the geometry displaced by ``+-h motions[:, k]`` (influence
         coefficients, wake-shedding points and steady induced velocity all moving), solved
         and its forces taken on the motions at the base points (Lagrangian).  The step puts
-        the largest point displacement at ``relative_step`` times the lattice's size, where
-        the truncation error (step^2) and the round-off (eps / step) are both below 1e-8
-        of the result."""
+        the largest point displacement at ``relative_step`` times the lattice's size, between
+        the truncation error (~ step^2) and the round-off (~ eps / step): on the reference
+        T-tail halving or doubling it changes the matrix by less than 2e-7 of its norm."""
         if self.rebuild is None:
             raise InputError("the exact linearisation needs the lattice's rebuild map",
                              field="linearization")

@@ -221,7 +221,7 @@ def mesh_convergence_lines(table: pd.DataFrame) -> list[str]:
 def _optima(study: LoadedStudy, cases: list[Case], finished: dict) -> list[tuple]:
     """``(label, case, outputs)`` of every optimum to check: each sizing run, or the run that
     stands for each point of a Pareto front."""
-    records = {finished[c.key]["key"]: c for c in cases}
+    by_key = {c.key: c for c in cases}
     if study.spec.analysis.kind == "sizing":
         return [(f"{o['driver']}_{o['geometry']}", c, o) for c in cases
                 if (o := finished[c.key].get("outputs") or {}).get("points")]
@@ -229,7 +229,7 @@ def _optima(study: LoadedStudy, cases: list[Case], finished: dict) -> list[tuple
     for (sweep, point), group in runs_by_point([finished[c.key] for c in cases]).items():
         record = best_run(group)
         if record is not None and (record.get("outputs") or {}).get("points"):
-            optima.append((f"{sweep}_{point}", records[record["key"]], record["outputs"]))
+            optima.append((f"{sweep}_{point}", by_key[record["key"]], record["outputs"]))
     return optima
 
 
