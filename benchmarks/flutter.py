@@ -23,7 +23,7 @@ from tdesign.aeroelastic.flutter import flutter_search
 from tdesign.coupling.generalized import linearisation_base
 from tdesign.structure.assembly import assemble
 from tdesign.structure.modes import modal_analysis
-from tdesign.study.model_file import geometry_from_spec, load_model
+from tdesign.io.model_file import geometry_from_spec, load_model
 
 MODEL = Path(__file__).parents[1] / "studies" / "models" / "dsm_ttail.yaml"
 CALIBRATED = Path(__file__).parents[1] / "studies" / "models" / "dsm_ttail_calibrated.yaml"

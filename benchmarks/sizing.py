@@ -18,7 +18,7 @@ from pathlib import Path
 
 from tdesign.design.drivers import DriverSettings, run_driver
 from tdesign.design.problem import SizingProblem
-from tdesign.study.sizing import sizing_problem
+from tdesign.analyses.sizing_run import sizing_problem
 from tdesign.study.study_file import load_study
 
 STUDY = Path(__file__).parents[1] / "studies" / "dsm_sizing.yaml"

@@ -16,6 +16,7 @@ from pathlib import Path
 from threadpoolctl import threadpool_limits
 
 from . import __version__
+from .aero.flight import SEA_LEVEL_DENSITY
 from .errors import InputError, TdesignError
 
 EXIT_OK, EXIT_INPUT, EXIT_ANALYSIS = 0, 2, 3
@@ -74,16 +75,15 @@ def _finite(text: str) -> float:
 
 
 def _cmd_aero(args: argparse.Namespace) -> int:
-    from .aero.analysis import steady_analysis, strip_loads
-    from .aero.flight import FlightCondition
-    from .study.model_file import load_model
+    from .aero.analysis import strip_loads  # lazy: start-up
+    from .aeroelastic.analysis import condition_from_degrees  # lazy: start-up
+    from .analyses.aero import analyse  # lazy: start-up
+    from .io.model_file import load_model  # lazy: start-up
 
     model = load_model(args.model, args.refine)
-    condition = FlightCondition(
-        speed=args.speed, density=args.density, alpha=math.radians(args.alpha_deg),
-        beta=math.radians(args.beta_deg),
-        deflections={name: math.radians(v) for name, v in args.deflection})
-    state, loads = steady_analysis(model.geometry, condition, model.core_fraction)
+    condition = condition_from_degrees(args.alpha_deg, args.beta_deg, dict(args.deflection),
+                                       args.speed, args.density)
+    state, loads = analyse(model, condition)
     if args.strips:
         strip_loads(state).to_csv(args.strips, index=False)
     result = loads.to_dict()
@@ -104,17 +104,15 @@ def _cmd_aero(args: argparse.Namespace) -> int:
 
 
 def _cmd_modes(args: argparse.Namespace) -> int:
-    from .structure.modes import mass_breakdown, modal_analysis
-    from .study.model_file import load_model
+    from .analyses.modes import analyse  # lazy: start-up
+    from .io.model_file import load_model  # lazy: start-up
 
     model = load_model(args.model)
-    result = modal_analysis(model.aeroelastic().structure, args.count)
     try:
-        result.check_restrained()
+        result, breakdown = analyse(model.aeroelastic(), args.count)
     except InputError as error:
         raise error.located(file=args.model) from None
     table = result.to_dataframe()
-    breakdown = mass_breakdown(result.assembly)
     total = float(breakdown.total_kg.sum())
     mechanisms = [f"mode {i + 1}: {result.labels[i].description} (zero frequency)"
                   for i in result.mechanisms]
@@ -148,11 +146,11 @@ def _matrix_text(name: str, matrix, labels) -> list[str]:
 
 
 def _cmd_gaf(args: argparse.Namespace) -> int:
-    from .aero.flight import FlightCondition
-    from .coupling.generalized import GeneralizedForces, linearisation_base
-    from .structure.assembly import assemble
-    from .structure.modes import modal_analysis
-    from .study.model_file import load_model
+    from .aero.flight import FlightCondition  # lazy: start-up
+    from .coupling.generalized import GeneralizedForces, linearisation_base  # lazy: start-up
+    from .structure.assembly import assemble  # lazy: start-up
+    from .structure.modes import modal_analysis  # lazy: start-up
+    from .io.model_file import load_model  # lazy: start-up
 
     loaded = load_model(args.model, args.refine)
     model = loaded.aeroelastic().with_setting(math.radians(args.phi_st_deg))
@@ -192,30 +190,30 @@ def _cmd_gaf(args: argparse.Namespace) -> int:
 
 
 def _aeroelastic_inputs(args: argparse.Namespace):
-    from .aeroelastic.analysis import condition_from_degrees
-    from .study.model_file import load_model
+    from .aeroelastic.analysis import condition_from_degrees  # lazy: start-up
+    from .io.model_file import load_model  # lazy: start-up
 
     loaded = load_model(args.model, args.refine)
-    model = loaded.aeroelastic().with_setting(math.radians(args.phi_st_deg))
     condition = condition_from_degrees(args.alpha_deg, args.beta_deg, dict(args.deflection),
                                        getattr(args, "speed", 1.0), args.density)
-    return loaded, model, condition
+    return loaded, loaded.aeroelastic(), condition
 
 
 def _cmd_flutter(args: argparse.Namespace) -> int:
-    from .aeroelastic.analysis import FlutterSettings, flutter_analysis
+    from .aeroelastic.analysis import FlutterSettings  # lazy: start-up
+    from .analyses.flutter import analyse  # lazy: start-up
 
     loaded, model, condition = _aeroelastic_inputs(args)
     settings = FlutterSettings(speed_max=args.speed_max, n_speeds=args.speeds,
                                n_modes=args.modes, damping=args.damping, density=args.density,
                                linearization=args.linearization, deformed=args.deformed,
                                symmetry=args.symmetry)
-    result = flutter_analysis(model, condition, settings)
+    result = analyse(model, condition, math.radians(args.phi_st_deg), settings)
     output = result.to_dict()
     output.update({"alpha_deg": args.alpha_deg, "beta_deg": args.beta_deg,
                    "phi_st_deg": args.phi_st_deg, "vg_table": None, "vg_plot": None})
     if args.out:
-        from .report.plots import vg_figure
+        from .report.plots import vg_figure  # lazy: start-up
 
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
@@ -250,18 +248,11 @@ def _cmd_flutter(args: argparse.Namespace) -> int:
 
 
 def _cmd_static(args: argparse.Namespace) -> int:
-    from .aeroelastic.static import static_equilibrium, static_equilibrium_full
-    from .structure.assembly import assemble
-    from .structure.modes import modal_analysis
+    from .analyses.static import analyse  # lazy: start-up
 
     loaded, model, condition = _aeroelastic_inputs(args)
-    assembly = assemble(model.structure)
-    if args.method == "full":
-        result = static_equilibrium_full(model, condition, assembly)
-    else:
-        modes = modal_analysis(assembly, args.modes)
-        modes.check_restrained()
-        result = static_equilibrium(model, condition, modes)
+    result = analyse(model.with_setting(math.radians(args.phi_st_deg)), condition,
+                     args.method, args.modes)
     output = result.to_dict()
     output["phi_st_deg"] = args.phi_st_deg
     output["section_rotations"] = None
@@ -288,7 +279,7 @@ def _cmd_static(args: argparse.Namespace) -> int:
 
 
 def _cmd_validate(args: argparse.Namespace) -> int:
-    from .study.study_file import load_study
+    from .study.study_file import load_study  # lazy: start-up
 
     study = load_study(args.study)
     print(f"{args.study}: valid ({study.spec.analysis.kind} study of model "
@@ -297,9 +288,10 @@ def _cmd_validate(args: argparse.Namespace) -> int:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from .report.report import write_report
-    from .study.runner import run_study
-    from .study.study_file import load_study
+    from .analyses import kind  # lazy: start-up
+    from .report.report import write_report  # lazy: start-up
+    from .study.runner import run_study  # lazy: start-up
+    from .study.study_file import load_study  # lazy: start-up
 
     study = load_study(args.study)
     out = Path(args.out) if args.out else Path("results") / study.spec.name
@@ -317,12 +309,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
         print(f"  lowest flutter speed {summary['lowest_flutter_speed_mps']:.3f} m/s "
               f"(case {row.case}: alpha {row.alpha_deg:g} deg, phi_st {row.phi_st_deg:g} deg, "
               f"{row.critical_mode})")
-    for sweep, front in summary.get("fronts", {}).items():
-        knee = front["knee_epsilon"]
-        print(f"  {sweep.replace('_', ' ')} front: {front['on_front']} of {front['points']} "
-              f"points on the front, {front['infeasible']} infeasible, mass "
-              f"{front['mass_kg'][0]:.4g} ... {front['mass_kg'][1]:.4g} kg"
-              + (f", knee at {knee:g}" if knee is not None else ""))
+    for line in kind(study.spec.analysis.kind).console_lines(summary, result.table):
+        print(f"  {line}")
     for path in (*result.files, *[w for w in written if w.suffix in (".html", ".md")]):
         print(f"  wrote {path}")
     failed = result.table[result.table.status == "error"]
@@ -332,7 +320,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 def _cmd_report(args: argparse.Namespace) -> int:
-    from .report.report import write_report
+    from .report.report import write_report  # lazy: start-up
 
     out = Path(args.out_dir)
     if not (out / "manifest.json").is_file() or not (out / "results.csv").is_file():
@@ -354,7 +342,8 @@ def build_parser() -> argparse.ArgumentParser:
     aero.add_argument("--alpha-deg", type=_finite, default=0.0, help="angle of attack (deg)")
     aero.add_argument("--beta-deg", type=_finite, default=0.0, help="sideslip angle (deg)")
     aero.add_argument("--speed", type=_finite, default=1.0, help="freestream speed (m/s)")
-    aero.add_argument("--density", type=_finite, default=1.225, help="air density (kg/m^3)")
+    aero.add_argument("--density", type=_finite, default=SEA_LEVEL_DENSITY,
+                      help="air density (kg/m^3)")
     aero.add_argument("--deflection", type=_deflection, action="append", default=[],
                       metavar="NAME=DEG", help="control deflection, repeatable")
     aero.add_argument("--strips", metavar="CSV", help="write the spanwise loads to CSV")
@@ -392,7 +381,8 @@ def build_parser() -> argparse.ArgumentParser:
                              help="stabilizer setting angle (deg)")
         command.add_argument("--deflection", type=_deflection, action="append", default=[],
                              metavar="NAME=DEG", help="control deflection, repeatable")
-        command.add_argument("--density", type=_finite, default=1.225, help="kg/m^3")
+        command.add_argument("--density", type=_finite, default=SEA_LEVEL_DENSITY,
+                             help="air density (kg/m^3)")
         command.add_argument("--out", help="folder for tables and figures")
         command.add_argument("--json", action="store_true", help="print one JSON object")
         _refine_option(command)

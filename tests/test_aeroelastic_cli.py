@@ -8,6 +8,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from figures import assert_drawn_figure
 from tdesign.cli import main
 
 DSM = str(Path(__file__).parents[1] / "studies" / "models" / "dsm_ttail.yaml")
@@ -21,12 +22,20 @@ def test_flutter_json_and_vg_outputs(tmp_path, capsys):
     for key in ("flutter_speed_mps", "flutter_frequency_hz", "divergence_speed_mps",
                 "critical_mode", "iterations", "vg_table"):
         assert key in result
-    assert 5.0 < result["flutter_speed_mps"] < 60.0
     table = pd.read_csv(result["vg_table"])
     assert set(table.columns) >= {"speed_mps", "branch", "mode", "frequency_hz",
                                   "damping_ratio"}
     assert table.branch.nunique() == 10
-    assert Path(result["vg_plot"]).stat().st_size > 20_000     # a real rendered figure
+    # the table says what the speed says: every branch stable (damping ratio > 0) at the
+    # grid speeds below the onset, and one of them unstable at the next grid speed
+    speed = result["flutter_speed_mps"]
+    damping = table.pivot(index="speed_mps", columns="branch", values="damping_ratio")
+    below, above = damping[damping.index < speed], damping[damping.index >= speed]
+    assert len(below) and len(above)
+    assert (below.to_numpy() > 0).all() and (above.iloc[0] < 0).sum() == 1
+    crossing = above.iloc[0].idxmin()
+    assert table[table.branch == crossing]["mode"].iloc[0] == result["critical_mode"]
+    assert_drawn_figure(Path(result["vg_plot"]))
 
 
 def test_no_flutter_below_the_speed_limit_is_null(capsys):

@@ -11,6 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from figures import assert_drawn_figure
 from tdesign.cli import main
 
 ROOT = Path(__file__).parents[1]
@@ -63,7 +64,7 @@ def test_run_writes_table_figure_and_summary(tmp_path, capsys):
     assert slope == pytest.approx(4.59, rel=0.02)
     summary = json.loads((out / "summary.json").read_text())
     assert summary["cases"] == 7 and summary["status"] == {"ok": 7}
-    assert (out / "figures" / "polar.png").stat().st_size > 10_000
+    assert_drawn_figure(out / "figures" / "polar.png")
     assert "polar" in (out / "report.md").read_text()
 
 

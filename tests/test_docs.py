@@ -7,8 +7,9 @@ from pathlib import Path
 
 from pydantic import BaseModel
 
-from tdesign.study.model_file import ModelSpec
-from tdesign.study.study_file import AeroAnalysisSpec, StudySpec
+from tdesign.io.model_file import ModelSpec
+from tdesign.analyses import KINDS
+from tdesign.study.study_file import StudySpec
 
 README = (Path(__file__).parents[1] / "README.md").read_text()
 
@@ -25,7 +26,23 @@ def _field_names(model: type[BaseModel]) -> set[str]:
 
 
 def test_every_schema_field_is_in_the_readme():
-    fields = _field_names(ModelSpec) | _field_names(StudySpec) | _field_names(AeroAnalysisSpec)
+    fields = _field_names(ModelSpec) | _field_names(StudySpec)
+    for kind in KINDS.values():      # the analysis union: every registered kind's schema
+        fields |= _field_names(kind.schema)
     missing = sorted(name for name in fields if f"{name}" not in README)
     assert not missing, missing
     assert "leading_edge_m" in fields and "vortex_core_fraction" in fields
+    assert "repair_rounds" in fields and "guided_damping" in fields
+
+
+def test_every_verification_row_names_tests_that_exist():
+    page = (Path(__file__).parents[1] / "docs" / "verification.md").read_text()
+    rows = [line for line in page.splitlines() if line.startswith("| ")][2:]
+    assert len(rows) >= 60
+    tests = Path(__file__).parent
+    for row in rows:
+        named = [cell.strip().strip("`") for cell in row.rstrip(" |").rsplit("|", 1)[1].split("<br>")]
+        assert named and all("::" in name for name in named), row
+        for name in named:
+            file, function = name.strip().split("::")
+            assert f"def {function}(" in (tests / file).read_text(), name

@@ -10,7 +10,7 @@ import pytest
 from tdesign import FlightCondition, steady_analysis
 from tdesign.aeroelastic.analysis import FlutterSettings, condition_from_degrees, flutter_analysis
 from tdesign.aeroelastic.flutter import flutter_search, roots, track
-from tdesign.study.model_file import load_model
+from tdesign.io.model_file import load_model
 
 RHO = 1.225
 

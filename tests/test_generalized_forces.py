@@ -16,7 +16,7 @@ from tdesign.coupling.model import AeroelasticModel
 from tdesign.geometry.rotation import rotation_vector_matrix
 from tdesign.structure.assembly import assemble
 from tdesign.structure.modes import modal_analysis
-from tdesign.study.model_file import load_model
+from tdesign.io.model_file import load_model
 
 ROOT = Path(__file__).parents[1]
 

@@ -21,8 +21,8 @@ from tdesign.aeroelastic.analysis import FlutterSettings, condition_from_degrees
 from tdesign.cli import main
 from tdesign.errors import GeometryError, InputError
 from tdesign.geometry.mesh import mesh_geometry
-from tdesign.study.model_file import load_model, mesh_variant, model_from_data
-from tdesign.study.yaml_io import YamlDocument
+from tdesign.io.model_file import load_model, mesh_variant, model_from_data
+from tdesign.io.yaml_io import YamlDocument
 
 MODELS = Path(__file__).parents[1] / "studies" / "models"
 CALIBRATED = MODELS / "dsm_ttail_calibrated.yaml"
@@ -189,6 +189,7 @@ def _least_damping(results, speeds=(10.0, 20.0, 30.0, 40.0)) -> np.ndarray:
 
 @pytest.mark.parametrize("path, hump", [(CALIBRATED, False), (SECOND, True)],
                          ids=["reference", "second"])
+@pytest.mark.slow
 def test_stability_is_smooth_over_the_whole_setting_range(path, hump):
     phis = np.arange(-12.0, 12.5, 1.0)
     full = _results(path, 2.0, phis)
@@ -219,6 +220,7 @@ def test_stability_is_smooth_over_the_whole_setting_range(path, hump):
     assert np.all(np.abs(np.diff(flat, 2)) < 0.03 * flat[1:-1])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path", [CALIBRATED, SECOND], ids=["reference", "second"])
 def test_critical_speed_is_converged_in_the_mesh_and_the_vortex_core(path):
     # the envelope's mesh (x4) against the next one, at both ends and the middle of the range

@@ -12,11 +12,12 @@ import pandas as pd
 import pytest
 import yaml
 
+from figures import assert_drawn_figure
 from tdesign.aero.flight import FlightCondition
 from tdesign.aeroelastic.analysis import FlutterSettings, flutter_analysis
 from tdesign.cli import main
-from tdesign.study.model_file import load_model
-from tdesign.study.pareto import (FrontPoint, chain_points, dominated, knee, point_spec,
+from tdesign.io.model_file import load_model
+from tdesign.design.pareto import (FrontPoint, chain_points, dominated, knee, point_spec,
                                   repair_points)
 
 ROOT = Path(__file__).parents[1]
@@ -126,6 +127,7 @@ def front_run(tmp_path_factory):
     return path, out
 
 
+@pytest.mark.slow
 def test_the_front_is_feasible_non_dominated_and_monotone(front_run):
     path, out = front_run
     front = pd.read_csv(out / "pareto.csv")
@@ -167,18 +169,20 @@ def test_the_front_is_feasible_non_dominated_and_monotone(front_run):
         assert row.mass_kg < row.baseline_mass_kg
 
 
+@pytest.mark.slow
 def test_the_report_shows_the_front_boundaries_trends_and_a_design_note_table(front_run):
     _, out = front_run
     report = (out / "report.md").read_text()
     for figure in ("pareto_front", "pareto_boundary_required_speed",
                    "pareto_boundary_actuator_bound", "pareto_trends"):
-        assert (out / "figures" / f"{figure}.png").stat().st_size > 10_000
+        assert_drawn_figure(out / "figures" / f"{figure}.png")
         assert f"figures/{figure}.png" in report
     assert "## Front points (for the design note)" in report
     assert "required speed front: " in report and "knee at" in report
     assert "<h2>Front designs</h2>" in (out / "report.html").read_text()
 
 
+@pytest.mark.slow
 def test_a_dask_cluster_computes_the_same_front(front_run, tmp_path):
     from distributed import LocalCluster
 
@@ -193,6 +197,7 @@ def test_a_dask_cluster_computes_the_same_front(front_run, tmp_path):
     assert dask.on_front.tolist() == local.on_front.tolist()
 
 
+@pytest.mark.slow
 def test_an_interrupted_pareto_run_completes_without_recomputing_finished_points(tmp_path):
     import os
     import signal
@@ -243,6 +248,7 @@ def test_bad_pareto_input_is_one_line_naming_the_field(change, field, tmp_path, 
     assert str(path) in error and f": {field}: " in error, error
 
 
+@pytest.mark.slow
 def test_every_front_point_is_checked_on_a_refined_lattice_and_basis(front_run, tmp_path):
     """``outputs.convergence_mesh`` and ``convergence_modes`` on a Pareto study: the run that
     stands for each front point, at each of its active points, on its own lattice (where it

@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 
 from tdesign.aeroelastic.analysis import FlutterSettings, condition_from_degrees, flutter_analysis
-from tdesign.study.calibration import matched_modes
-from tdesign.study.model_file import load_model
-from tdesign.study.yaml_io import YamlDocument
+from tdesign.analyses.calibration_search import matched_modes
+from tdesign.io.model_file import load_model
+from tdesign.io.yaml_io import YamlDocument
 
 STUDIES = Path(__file__).parents[1] / "studies"
 MODEL = STUDIES / "models" / "dsm_ttail.yaml"
@@ -61,6 +61,7 @@ def converged():
     return load_model(CALIBRATED, ENVELOPE_REFINEMENT).aeroelastic()
 
 
+@pytest.mark.slow
 def test_calibrated_model_bends_216_mm_at_12_deg_setting(converged):
     """Met on the converged static solution: all FE DOFs (20 modes leave it 4 % stiff) and
     the envelope's lattice."""
@@ -72,10 +73,10 @@ def test_calibrated_model_bends_216_mm_at_12_deg_setting(converged):
                                      assemble(at.structure))
     assert result.converged
     tip = result.tip_displacements().set_index("surface").loc["stabilizer_right", "dy_m"]
-    assert tip == pytest.approx(0.216, rel=0.15)       # the issue's tolerance on the paper
     assert tip == pytest.approx(0.216, rel=0.01)       # what the calibration reached
 
 
+@pytest.mark.slow
 def test_calibrated_antisymmetric_flutter_speed_is_pinned(converged):
     """The envelope's reference point (alpha = phi_st = 0, full linearisation, initial
     geometry, the envelope's lattice): fin bending-torsion flutter near the paper's
@@ -86,6 +87,7 @@ def test_calibrated_antisymmetric_flutter_speed_is_pinned(converged):
     assert result.critical_mode == "bending of fin"
 
 
+@pytest.mark.slow
 def test_the_symmetries_are_separate_flutter_problems_in_a_symmetric_condition(calibrated):
     """No sideslip, no deflection: the generalized forces do not couple symmetric and
     antisymmetric modes, so flutter of all modes is the earlier of the two."""
@@ -99,6 +101,7 @@ def test_the_symmetries_are_separate_flutter_problems_in_a_symmetric_condition(c
     assert speeds["antisymmetric"] != pytest.approx(speeds["symmetric"], rel=0.02)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("which", ["representative", "calibrated"])
 @pytest.mark.parametrize("varied", ["phi_st", "alpha"])
 def test_flutter_speed_has_no_jump_through_zero(model, calibrated, which, varied):

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 import yaml
 
+from figures import assert_drawn_figure
 from tdesign.aeroelastic.analysis import FlutterSettings, flutter_analysis
 from tdesign.aero.flight import FlightCondition
 from tdesign.design.critical import critical_speed, speed_gradient
@@ -16,11 +17,11 @@ from tdesign.design.drivers import run_driver
 from tdesign.design.parameters import matrix_derivatives
 from tdesign.design.problem import EnvelopePoint, SizingProblem, SizingSettings
 from tdesign.design.reduced import damping_derivative, reduced_structure
-from tdesign.study.model_file import model_from_data
-from tdesign.study.overrides import apply_overrides
-from tdesign.study.sizing import design_overrides, resolve_variables
-from tdesign.study.study_file import DesignVariableSpec
-from tdesign.study.yaml_io import YamlDocument
+from tdesign.io.model_file import model_from_data
+from tdesign.io.overrides import apply_overrides
+from tdesign.analyses.sizing_run import design_overrides, resolve_variables
+from tdesign.analyses.sizing_schema import DesignVariableSpec
+from tdesign.io.yaml_io import YamlDocument
 
 ROOT = Path(__file__).parents[1]
 MODEL = ROOT / "studies" / "models" / "dsm_ttail.yaml"
@@ -111,6 +112,7 @@ def test_flutter_speed_and_mass_gradients_match_central_differences():
                                                       rel=1e-6, abs=1e-9)
 
 
+@pytest.mark.slow
 def test_deformed_geometry_gradient_includes_the_change_of_the_static_deformation():
     """Matched-point speed on the deformed geometry: the gradient with the equilibrium's
     sensitivity agrees with central differences of the whole matched solve (which carries the
@@ -170,6 +172,7 @@ def test_parameter_derivatives_of_linked_mirrored_units_add_both_halves():
         assert np.abs(d_stiffness[np.ix_(dofs, dofs)]).max() > 0.0
 
 
+@pytest.mark.slow
 def test_the_four_drivers_reach_the_same_optimum_that_an_independent_analysis_confirms():
     problem = dsm_problem(targets=24.0, variables=VARIABLES[1:])
     baseline = problem.evaluate(problem.initial)
@@ -211,6 +214,7 @@ def sizing_study(directory: Path, name="sizing_test", **analysis) -> Path:
     return path
 
 
+@pytest.mark.slow
 def test_sizing_study_writes_tables_report_and_an_optimum_model_that_reevaluates(tmp_path,
                                                                                  capsys):
     path = sizing_study(tmp_path, drivers=["slsqp", "scp"], deformed_drivers=["slsqp"])
@@ -227,7 +231,7 @@ def test_sizing_study_writes_tables_report_and_an_optimum_model_that_reevaluates
     report = (out / "report.md").read_text()
     assert "deformed vs initial geometry" in report and "sizing_boundary.png" in report
     for figure in ("sizing_boundary", "sizing_history", "sizing_mass"):
-        assert (out / "figures" / f"{figure}.png").stat().st_size > 5000
+        assert_drawn_figure(out / "figures" / f"{figure}.png")
     # the optimum model file, re-evaluated independently with `tdesign flutter`
     optimum = yaml.safe_load((out / "optimum_model.yaml").read_text())
     assert optimum["structure"]["units"][0]["spar"]["height_m"] != 0.0069
@@ -259,6 +263,7 @@ def test_sizing_study_writes_tables_report_and_an_optimum_model_that_reevaluates
     assert "slsqp_initial's optimum with the static deformation" in report
 
 
+@pytest.mark.slow
 def test_an_unreachable_target_is_reported_infeasible_with_the_binding_points(tmp_path):
     path = sizing_study(tmp_path, target_speed_mps=80.0, margin=0.0, speed_max_mps=130.0,
                         variables=[VARIABLES[2]], max_iterations=15, basis_updates=2)
@@ -271,6 +276,7 @@ def test_an_unreachable_target_is_reported_infeasible_with_the_binding_points(tm
     assert record["outputs"]["binding_points"]
 
 
+@pytest.mark.slow
 def test_an_interrupted_sizing_run_replays_its_evaluations(tmp_path):
     import os
     import signal
@@ -324,6 +330,7 @@ def test_bad_sizing_input_is_one_line_naming_the_field(change, field, tmp_path, 
     assert len(error) == 1 and str(path) in error[0] and field in error[0], error
 
 
+@pytest.mark.slow
 def test_sizing_optimum_is_checked_on_refined_lattices(tmp_path):
     """``outputs.convergence_mesh`` on a sizing study: the optimum at its critical point
     through the flutter analysis on each lattice; on the study's own lattice it is the
@@ -353,3 +360,33 @@ def test_sizing_optimum_is_checked_on_refined_lattices(tmp_path):
     assert "mesh convergence of the slsqp_initial optimum at its active points" in report
     # a second run computes nothing
     assert main(["run", str(path), "--out", str(out)]) == 0
+
+
+def test_a_design_set_through_its_parameters_is_the_model_its_model_file_gives():
+    """The value path (typed parameters on the model) and the model file with the design's
+    values written into it give the same structure, field for field -- including linked
+    mirrored halves, segments of a spar, actuators and balance masses."""
+    from tdesign.analyses.sizing_run import sizing_problem
+    from tdesign.study.study_file import load_study
+
+    study = load_study(ROOT / "studies" / "dsm_sizing.yaml")
+    data = json.loads(json.dumps(study.model_data))
+    fin = next(u for u in data["structure"]["units"] if u["name"] == "fin")
+    fin["spar"] = [{**fin["spar"], "elements": 4}, {**fin["spar"], "elements": 6}]
+    spec = study.spec.analysis.model_dump(mode="json")
+    spec["variables"] = [v for v in spec["variables"] if not v["path"].startswith(
+        "structure.units.fin.spar")] + [
+        {"name": "fin_root_height", "path": "structure.units.fin.spar[0].height_m",
+         "min": 0.004, "max": 0.015, "paths": None, "initial": None},
+        {"name": "fin_tip_width", "path": "structure.units.fin.spar[1].width_m",
+         "min": 0.03, "max": 0.2, "paths": None, "initial": None}]
+    problem, variables = sizing_problem(data, study.model_path, spec,
+                                        study.spec.settings.model_dump(mode="json"), False)
+    rng = np.random.default_rng(7)
+    for _ in range(3):
+        values = problem.lower + rng.random(problem.size) * (problem.upper - problem.lower)
+        typed = problem.build(values).base_structure
+        from_file = model_from_data(apply_overrides(data, design_overrides(variables, values)),
+                                    study.model_path).aeroelastic().base_structure
+        assert typed == from_file
+        assert typed != problem.build(problem.initial).base_structure

@@ -13,7 +13,7 @@ from tdesign import FlightCondition
 from tdesign.aeroelastic.static import static_equilibrium, static_equilibrium_full
 from tdesign.structure.assembly import assemble
 from tdesign.structure.modes import modal_analysis
-from tdesign.study.model_file import load_model
+from tdesign.io.model_file import load_model
 
 ROOT = Path(__file__).parents[1]
 

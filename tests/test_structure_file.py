@@ -10,7 +10,7 @@ import pytest
 
 from tdesign.cli import main
 from tdesign.structure.modes import modal_analysis
-from tdesign.study.model_file import load_model
+from tdesign.io.model_file import load_model
 
 ROOT = Path(__file__).parents[1]
 DSM = ROOT / "studies" / "models" / "dsm_ttail.yaml"

@@ -15,6 +15,8 @@ import pandas as pd
 import pytest
 import yaml
 
+from figures import assert_drawn_figure
+from tdesign.analyses import KINDS
 from tdesign.cli import main
 
 ROOT = Path(__file__).parents[1]
@@ -78,6 +80,7 @@ def coarse_copy(study_path: Path, directory: Path) -> Path:
     return path
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(p.name for p in (ROOT / "studies").glob("*.yaml")))
 def test_every_study_of_the_repository_runs(name, tmp_path, capsys):
     path = coarse_copy(ROOT / "studies" / name, tmp_path)
@@ -85,11 +88,18 @@ def test_every_study_of_the_repository_runs(name, tmp_path, capsys):
     assert main(["run", str(path), "--out", str(out)]) == 0, capsys.readouterr().err
     table = pd.read_csv(out / "results.csv")
     # a sizing (or Pareto) run cut down to eight iterations on six modes may end short of
-    # its target
+    # its target; nothing fails
     assert len(table) >= 1 and set(table.status) <= {"ok", "no_flutter", "diverged",
                                                      "infeasible", "unmatched"}
-    assert (out / "report.html").exists() and (out / "report.md").exists()
-    assert (out / "results.parquet").exists()
+    # every case carries the numbers of its kind: the first scalar output is a finite
+    # number wherever the case found what it looks for
+    kind = KINDS[yaml.safe_load(path.read_text())["analysis"]["kind"]]
+    first = table[kind.scalar_outputs[0]]
+    found = table.status.isin(["ok", "infeasible", "unmatched"])
+    assert found.any() and np.isfinite(pd.to_numeric(first[found], errors="coerce")).all()
+    assert pd.read_parquet(out / "results.parquet").shape == table.shape
+    assert "<table" in (out / "report.html").read_text()
+    assert "| case |" in (out / "report.md").read_text()
 
 
 # ---------------------------------------------------------------- store, resume, executors
@@ -131,6 +141,22 @@ def test_a_cases_folder_tdesign_did_not_write_is_never_used_or_deleted(tmp_path,
     assert sorted(p.name for p in user.rglob("*")) == ["cases", "important.txt"]
 
 
+def test_a_second_run_into_a_folder_being_written_is_refused_naming_the_holder(tmp_path,
+                                                                             capsys):
+    from tdesign.study.store import ResultsStore
+
+    path = write_study(tmp_path, ENVELOPE)
+    out = tmp_path / "out"
+    with ResultsStore(out).lock():          # a run in progress (an OS lock, as another
+        assert main(["run", str(path), "--out", str(out)]) == 2   # process would hold)
+        error = capsys.readouterr().err.strip()
+        assert len(error.splitlines()) == 1 and "another tdesign run" in error
+        assert f"pid {os.getpid()}" in error
+        assert not (out / "cases").exists()
+    assert main(["run", str(path), "--out", str(out)]) == 0     # released: it runs
+
+
+@pytest.mark.slow
 def test_a_study_killed_mid_run_resumes_without_recomputing(tmp_path):
     path = write_study(tmp_path, {**ENVELOPE, "phi_st_deg": [0.0, 3.0, 6.0, 9.0, 12.0]})
     out = tmp_path / "killed"
@@ -171,6 +197,7 @@ def test_failing_and_numerical_outcomes_are_recorded_and_the_study_carries_on(tm
     assert "actuator_stiffness_nmprad" in by_value.loc[-5.0, "message"]
 
 
+@pytest.mark.slow
 def test_local_processes_and_a_dask_cluster_give_identical_tables(tmp_path):
     from distributed import LocalCluster
 
@@ -196,7 +223,7 @@ def test_report_rebuilds_from_the_folder(tmp_path, capsys):
     assert main(["report", str(out)]) == 0
     page = (out / "report.html").read_text()
     assert "figures/envelope_curves.png" in page and "<table" in page
-    assert (out / "figures" / "envelope_curves.png").stat().st_size > 20_000
+    assert_drawn_figure(out / "figures" / "envelope_curves.png")
     assert main(["report", str(tmp_path / "nothing")]) == 2
 
 
@@ -321,7 +348,7 @@ def test_envelope_report_summarises_the_spread_against_published_figures(tmp_pat
 
 
 def test_flutter_frequencies_are_grouped_by_mechanism():
-    from tdesign.report.report import frequency_clusters
+    from tdesign.analyses.envelope_report import frequency_clusters
 
     found = frequency_clusters(np.array([8.9, 1.2, 1.31, 10.6, 1.17, 8.7]))
     assert found == [(1.17, 1.31, 3), (8.7, 10.6, 3)]
@@ -329,11 +356,12 @@ def test_flutter_frequencies_are_grouped_by_mechanism():
     assert frequency_clusters(np.array([2.0, 3.5]), gap=1.5) == [(2.0, 2.0, 1), (3.5, 3.5, 1)]
 
 
+@pytest.mark.slow
 def test_calibration_reaches_its_targets_and_writes_a_model_that_reproduces_them(tmp_path,
                                                                                 capsys):
     from test_structure_file import SMALL
     from tdesign.structure.modes import modal_analysis
-    from tdesign.study.model_file import load_model
+    from tdesign.io.model_file import load_model
 
     model_path = tmp_path / "small.yaml"
     model_path.write_text(SMALL)
@@ -373,14 +401,15 @@ def test_calibration_reaches_its_targets_and_writes_a_model_that_reproduces_them
     assert set(pd.read_csv(tmp_path / "unmatched" / "results.csv").status) == {"unmatched"}
 
 
+@pytest.mark.slow
 def test_a_scale_parameter_keeps_the_distribution_and_the_global_search_finds_it(tmp_path,
                                                                                 capsys):
     """A `scale` parameter multiplies a group of fields by one factor; differential evolution
     followed by the least-squares polish reaches the target; the factor is reported."""
     from test_structure_file import SMALL
     from tdesign.structure.modes import modal_analysis
-    from tdesign.study.model_file import load_model
-    from tdesign.study.yaml_io import YamlDocument
+    from tdesign.io.model_file import load_model
+    from tdesign.io.yaml_io import YamlDocument
 
     model_path = tmp_path / "small.yaml"
     model_path.write_text(SMALL)
@@ -414,7 +443,7 @@ def test_a_scale_parameter_keeps_the_distribution_and_the_global_search_finds_it
     assert record["outputs"]["searched"]["fin_masses"] == pytest.approx(factors[0], rel=1e-9)
     report = (out / "report.md").read_text()
     assert "1 of 1 frequencies within 5 %" in report and "fin_masses" in report
-    assert (out / "figures" / "calibration.png").stat().st_size > 5000
+    assert_drawn_figure(out / "figures" / "calibration.png")
     # interrupted at its last evaluation: the re-run replays every evaluation from the log
     log = next((out / "cases").glob("*.evaluations.jsonl"))
     lines = log.read_text().count("\n")
@@ -440,7 +469,7 @@ def test_the_guided_stage_moves_each_frequency_by_the_parameter_named_for_it(tmp
     k^0.5); without any least-squares step the stage alone lands within 1 %."""
     from test_structure_file import SMALL
     from tdesign.structure.modes import modal_analysis
-    from tdesign.study.model_file import load_model
+    from tdesign.io.model_file import load_model
 
     model_path = tmp_path / "small.yaml"
     model_path.write_text(SMALL)
@@ -485,9 +514,9 @@ def test_modes_the_published_spectrum_does_not_list_are_found_and_counted(tmp_pa
     no target took below it is reported and adds log(top / f) to the residual."""
     from test_structure_file import SMALL
     from tdesign.structure.modes import modal_analysis
-    from tdesign.study.calibration import matched_modes
-    from tdesign.study.model_file import load_model
-    from tdesign.study.yaml_io import YamlDocument
+    from tdesign.analyses.calibration_search import matched_modes
+    from tdesign.io.model_file import load_model
+    from tdesign.io.yaml_io import YamlDocument
 
     model_path = tmp_path / "small.yaml"
     model_path.write_text(SMALL)
@@ -523,13 +552,14 @@ def overall_scale(units=("fin", "rudder", "stabilizer", "elevator")) -> list[str
     return paths
 
 
+@pytest.mark.slow
 def test_the_static_target_sets_the_overall_scale_that_frequencies_cannot_see(tmp_path,
                                                                              capsys):
     """Multiplying every stiffness and mass by one factor leaves the frequencies as they
     are and divides the static deflection by it: `fit_by` finds that factor after the
     frequency fit; a group that is not an overall scale is refused."""
     from tdesign.structure.modes import modal_analysis
-    from tdesign.study.model_file import load_model
+    from tdesign.io.model_file import load_model
 
     def spectrum(path):
         modes = modal_analysis(load_model(path).structure, 8)
@@ -577,7 +607,7 @@ def test_the_static_target_sets_the_overall_scale_that_frequencies_cannot_see(tm
 
 
 def test_parameter_paths_select_by_name_position_and_every_entry():
-    from tdesign.study.overrides import OverrideError, apply_overrides, read_value
+    from tdesign.io.overrides import OverrideError, apply_overrides, read_value
     data = yaml.safe_load(MODEL.read_text())
     changed = apply_overrides(data, {
         "structure.units.fin.rigid_sections[*].mass_kg": 0.5,
@@ -596,14 +626,15 @@ def test_parameter_paths_select_by_name_position_and_every_entry():
         apply_overrides(data, {"structure.units.fin.spar": 0.01})
 
 
+@pytest.mark.slow
 def test_a_calibration_target_can_be_measured_on_another_configuration(tmp_path, capsys):
     """Table 3's first row is measured with the elevator hinge free: a target with a
     `configuration` is matched on the spectrum of the model so changed, the others on the
     model itself."""
     from test_structure_file import SMALL
     from tdesign.structure.modes import modal_analysis
-    from tdesign.study.model_file import load_model, model_from_data
-    from tdesign.study.overrides import apply_overrides
+    from tdesign.io.model_file import load_model, model_from_data
+    from tdesign.io.overrides import apply_overrides
 
     free = {"structure.hinges.rudder.attachments[1].actuator_stiffness_nmprad": 0.0}
     model_path = tmp_path / "small.yaml"
@@ -616,7 +647,7 @@ def test_a_calibration_target_can_be_measured_on_another_configuration(tmp_path,
         return float([f for f, l in zip(modes.frequencies_hz, modes.labels)
                       if l.description == description][0])
 
-    from tdesign.study.yaml_io import YamlDocument
+    from tdesign.io.yaml_io import YamlDocument
 
     data = YamlDocument(model_path).data
     free_bending = first(apply_overrides(data, free), "bending of fin")
@@ -645,7 +676,7 @@ def test_a_calibration_target_can_be_measured_on_another_configuration(tmp_path,
 def test_control_twist_and_control_rotation_are_told_apart():
     """Table 3: elevator torsion between its attachments vs rotation on its actuator."""
     from tdesign.structure.modes import modal_analysis
-    from tdesign.study.model_file import load_model
+    from tdesign.io.model_file import load_model
 
     modes = modal_analysis(load_model(MODEL).structure, 40)
     descriptions = {label.description for label in modes.labels}
@@ -664,8 +695,8 @@ def test_a_description_must_lead_by_the_margin_to_cost_nothing(tmp_path, monkeyp
     the small model's fin torsion (lead 0.06 over fin bending) pays."""
     from test_structure_file import SMALL
     from tdesign.structure.modes import modal_analysis
-    from tdesign.study import calibration
-    from tdesign.study.model_file import load_model
+    from tdesign.analyses import calibration_search as calibration
+    from tdesign.io.model_file import load_model
 
     if margin is not None:
         monkeypatch.setattr(calibration, "LABEL_MARGIN", margin)
@@ -690,7 +721,7 @@ def test_a_description_must_lead_by_the_margin_to_cost_nothing(tmp_path, monkeyp
 def test_sizing_refuses_a_flutter_symmetry(tmp_path, capsys):
     """Sizing and Pareto studies search flutter of all modes: a symmetry setting would be
     silently ignored, so it is refused."""
-    from tdesign.study.yaml_io import YamlDocument
+    from tdesign.io.yaml_io import YamlDocument
 
     study = YamlDocument(ROOT / "studies" / "dsm_sizing.yaml").data
     study["model"] = str(ROOT / "studies" / "models" / "dsm_ttail.yaml")
@@ -703,7 +734,7 @@ def test_sizing_refuses_a_flutter_symmetry(tmp_path, capsys):
 
 
 def test_envelope_comparison_reports_the_deformed_geometry_change():
-    from tdesign.report.report import envelope_comparison, envelope_summary
+    from tdesign.analyses.envelope_report import envelope_comparison, envelope_summary
 
     rows = []
     for alpha, initial, deformed in ((-4.0, 20.0, 22.0), (0.0, 18.0, 18.0), (4.0, 16.0, 12.0)):
@@ -728,7 +759,7 @@ def test_modal_convergence_check_reruns_the_critical_case_on_more_modes(tmp_path
 
     from tdesign.aeroelastic.analysis import (FlutterSettings, condition_from_degrees,
                                               flutter_analysis)
-    from tdesign.study.model_file import load_model
+    from tdesign.io.model_file import load_model
 
     analysis = {"kind": "envelope", "alpha_deg": [0.0, 10.0], "phi_st_deg": [0.0],
                 "layout": "grid", "geometry": ["initial"], "linearization": ["full"]}
@@ -763,7 +794,7 @@ def test_modal_convergence_check_reruns_the_critical_case_on_more_modes(tmp_path
 
 
 def test_richardson_estimate_recovers_a_known_limit_and_order():
-    from tdesign.study.convergence import richardson
+    from tdesign.analyses.convergence import richardson
 
     for order in (1.0, 2.0, 1.5):
         refinements = (1.0, 2.0, 3.0, 4.0)

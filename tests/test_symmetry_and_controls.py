@@ -16,7 +16,7 @@ from tdesign import (ControlSurface, FlightCondition, Geometry, LiftingSurface, 
                      ReferenceValues, Section, SurfaceSetting, aerodynamic_system,
                      build_lattice, mesh_geometry, solve_steady, steady_analysis, strip_loads)
 from tdesign.geometry.rotation import rotation_matrix
-from tdesign.study.model_file import load_model
+from tdesign.io.model_file import load_model
 
 TTAIL = Path(__file__).parents[1] / "studies" / "models" / "ttail_aero.yaml"
 

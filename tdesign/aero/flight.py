@@ -10,6 +10,8 @@ import numpy as np
 
 from ..errors import InputError
 
+SEA_LEVEL_DENSITY = 1.225    # kg/m^3, ISA sea level: the one default air density
+
 
 @dataclass(frozen=True)
 class FlightCondition:

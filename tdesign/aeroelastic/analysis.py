@@ -12,7 +12,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..aero.flight import FlightCondition
+from ..aero.flight import SEA_LEVEL_DENSITY, FlightCondition
 from ..aero.linearised import LINEARIZATIONS
 from ..coupling.generalized import linearisation_base
 from ..coupling.model import AeroelasticModel
@@ -51,7 +51,7 @@ class FlutterSettings:
     n_speeds: int = 60
     n_modes: int = 16
     damping: float = 0.01
-    density: float = 1.225
+    density: float = SEA_LEVEL_DENSITY
     linearization: str = "full"
     deformed: bool = False
     tolerance: float = 1e-4
@@ -172,7 +172,7 @@ def flutter_analysis(model: AeroelasticModel, condition: FlightCondition,
 
 def condition_from_degrees(alpha_deg: float, beta_deg: float = 0.0,
                            deflections_deg: dict | None = None, speed: float = 1.0,
-                           density: float = 1.225) -> FlightCondition:
+                           density: float = SEA_LEVEL_DENSITY) -> FlightCondition:
     """A :class:`FlightCondition` from edge quantities in degrees."""
     return FlightCondition(speed, density, math.radians(alpha_deg), math.radians(beta_deg),
                            {k: math.radians(v) for k, v in (deflections_deg or {}).items()})

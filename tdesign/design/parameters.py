@@ -8,18 +8,20 @@ halves of a mirrored pair are linked: one value for both):
 * :class:`ActuatorStiffness`: the actuator spring of a hinge attachment [N m/rad];
 * :class:`BalanceMassValue`: mass [kg] or arm [m] of a balance mass.
 
+``apply_parameter`` sets a parameter's value on a structural model (the value path), and
 ``matrix_derivatives`` gives ``(dK, dM)`` on the full nodal DOFs, ``mass_derivative`` the
-derivative of the total mass, actuator mass per stiffness included.
+derivative of the total mass, actuator mass per stiffness included (the derivative path): one
+object for both, so a design is never rebuilt from its model file.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from ..structure.assembly import Assembly, unit_spar_matrices
-from ..structure.model import RectangleSpar
+from ..structure.model import RectangleSpar, StructuralModel, Unit
 from ..structure.section import rectangle_property_derivatives
 from ..structure.sensitivity import (actuator_derivative, balance_mass_derivatives,
                                      spar_dimension_derivative)
@@ -53,6 +55,36 @@ class BalanceMassValue:
 
 
 DesignParameter = SparDimension | ActuatorStiffness | BalanceMassValue
+
+
+def apply_parameter(structure: StructuralModel, parameter: DesignParameter, value: float
+                    ) -> StructuralModel:
+    """``structure`` with ``parameter`` at ``value`` [m, N m/rad or kg]: the model a model
+    file with that value gives (equal as a dataclass; ``tests/test_sizing.py``)."""
+    value = float(value)
+    if isinstance(parameter, ActuatorStiffness):
+        hinges = tuple(replace(hinge, attachments=tuple(
+            replace(a, actuator_stiffness=value) if a.node == parameter.node else a
+            for a in hinge.attachments)) if hinge.control in parameter.controls else hinge
+            for hinge in structure.hinges)
+        return replace(structure, hinges=hinges)
+    return replace(structure, units=tuple(
+        _apply_to_unit(unit, parameter, value) if unit.name in parameter.units else unit
+        for unit in structure.units))
+
+
+def _apply_to_unit(unit: Unit, parameter: SparDimension | BalanceMassValue, value: float
+                   ) -> Unit:
+    if isinstance(parameter, BalanceMassValue):
+        return replace(unit, balance_masses=tuple(
+            replace(b, **{parameter.quantity: value}) if b.node == parameter.node else b
+            for b in unit.balance_masses))
+    if parameter.elements is None and not isinstance(unit.spar, tuple):
+        return replace(unit, spar=replace(unit.spar, **{parameter.dimension: value}))
+    first, last = parameter.elements or (0, unit.elements)
+    return replace(unit, spar=tuple(
+        replace(spar, **{parameter.dimension: value}) if first <= e < last else spar
+        for e, spar in enumerate(unit.element_spars())))
 
 
 def matrix_derivatives(parameter: DesignParameter, assembly: Assembly

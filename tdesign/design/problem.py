@@ -11,8 +11,9 @@ envelope point and basis.  Deformed geometry (Fig. 6): the critical speed of a p
 static equilibrium (eq. 17, in the design's Ritz modes) is solved at the current estimate, the
 critical speed recomputed with the coefficients linearised about it, and the estimate updated
 by secant steps until it moves by less than the tolerance (2-4 static solves).  Its gradient
-holds that equilibrium's coefficients fixed: the change of the static deformation with the
-design is neglected (measured in the tests against finite differences of the matched speed).
+is that of the matched speed: the frozen-equilibrium gradient plus the change of the static
+deformation with the design and with the speed (:meth:`SizingProblem._with_deformation`;
+checked in the tests against finite differences of the whole matched solve).
 """
 
 from __future__ import annotations

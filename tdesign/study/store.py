@@ -9,16 +9,21 @@ Layout of an output folder::
                          far, replayed when the interrupted case runs again
 
 A case file appears complete or not at all (written to a temporary file, flushed, then renamed),
-so a study killed at any moment loses at most the cases in flight.  Re-running the same study
+so a study killed at any moment loses at most the cases in flight.  One run writes a folder at a
+time: ``.lock`` holds an exclusive lock (released by the system when the process ends, however
+it ends) and names its holder for the run that is refused.  Re-running the same study
 skips every case whose file exists; a different study or model is refused unless ``fresh``.
 """
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import json
 import os
+import socket
 import tempfile
-from collections.abc import MutableMapping
+import time
 from pathlib import Path
 
 from .. import __version__
@@ -29,6 +34,31 @@ class ResultsStore:
     def __init__(self, directory: str | Path) -> None:
         self.directory = Path(directory)
         self.cases_dir = self.directory / "cases"
+
+    @contextlib.contextmanager
+    def lock(self):
+        """Hold the folder for this run; another run into it is refused naming the holder."""
+        self.directory.mkdir(parents=True, exist_ok=True)
+        path = self.directory / ".lock"
+        stream = open(path, "a+")
+        try:
+            fcntl.flock(stream, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            stream.seek(0)
+            holder = stream.read().strip() or "another process"
+            stream.close()
+            raise InputError(f"another tdesign run is writing this folder ({holder}): wait "
+                             "for it to finish or use another --out folder",
+                             file=str(self.directory)) from None
+        try:
+            stream.seek(0)
+            stream.truncate()
+            stream.write(f"pid {os.getpid()} on {socket.gethostname()} since "
+                         f"{time.strftime('%Y-%m-%d %H:%M:%S')}")
+            stream.flush()
+            yield self
+        finally:
+            stream.close()
 
     @property
     def manifest_path(self) -> Path:
@@ -46,12 +76,7 @@ class ResultsStore:
                 raise InputError(f"the {' and '.join(changed)} changed since the results in "
                                  "this folder were computed: re-run with --fresh to discard "
                                  "them, or use another --out folder", file=str(self.directory))
-        if self.cases_dir.exists() and not self._owned():
-            # a `cases/` folder that no tdesign run made: never write into it, never delete it
-            raise InputError("this folder has a cases/ folder but no tdesign manifest "
-                             "(manifest.json): it was not written by `tdesign run`, so its "
-                             "cases are neither used nor deleted; choose another --out folder",
-                             file=str(self.directory))
+        self.refuse_foreign()
         if fresh and self.cases_dir.exists():
             self._discard()
         self.cases_dir.mkdir(parents=True, exist_ok=True)
@@ -59,6 +84,15 @@ class ResultsStore:
             "study": study_name, "study_hash": study_hash, "model_hash": model_hash,
             "tdesign_version": __version__}, indent=2) + "\n")
         _atomic_write(self.directory / "study.yaml", study_text)
+
+    def refuse_foreign(self) -> None:
+        """A ``cases/`` folder that no tdesign run made: never write into it, never delete
+        it (checked before the lock is taken, so such a folder is left untouched)."""
+        if self.cases_dir.exists() and not self._owned():
+            raise InputError("this folder has a cases/ folder but no tdesign manifest "
+                             "(manifest.json): it was not written by `tdesign run`, so its "
+                             "cases are neither used nor deleted; choose another --out folder",
+                             file=str(self.directory))
 
     def _owned(self) -> bool:
         """Whether the folder carries a manifest that ``tdesign run`` wrote."""
@@ -117,41 +151,3 @@ def _atomic_write(path: Path, text: str) -> None:
         if os.path.exists(temporary):
             os.unlink(temporary)
         raise
-
-
-class EvaluationLog(MutableMapping):
-    """Evaluations by key, kept in memory and appended to a JSON-lines file as they come.
-
-    A line cut short by an interruption is ignored on reading; everything before it is kept.
-    """
-
-    def __init__(self, path: str | Path | None) -> None:
-        self.path = None if path is None else Path(path)
-        self.entries: dict = {}
-        if self.path is not None and self.path.exists():
-            for line in self.path.read_text().splitlines():
-                try:
-                    entry = json.loads(line)
-                except json.JSONDecodeError:
-                    continue
-                self.entries[entry["key"]] = entry["evaluation"]
-
-    def __getitem__(self, key):
-        return self.entries[key]
-
-    def __setitem__(self, key, value) -> None:
-        self.entries[key] = value
-        if self.path is not None:
-            with self.path.open("a") as stream:
-                stream.write(json.dumps({"key": key, "evaluation": value}) + "\n")
-                stream.flush()
-                os.fsync(stream.fileno())
-
-    def __delitem__(self, key) -> None:
-        raise TypeError("evaluations are never deleted")
-
-    def __iter__(self):
-        return iter(self.entries)
-
-    def __len__(self) -> int:
-        return len(self.entries)

@@ -17,14 +17,21 @@ interrupted run replays them instead of recomputing (the drivers are determinist
 from __future__ import annotations
 
 from collections.abc import MutableMapping
+from dataclasses import replace
 
 import numpy as np
 
+from ..design.drivers import ACTIVE, DriverSettings, run_driver
+from ..coupling.model import AeroelasticModel
 from ..design.parameters import (ActuatorStiffness, BalanceMassValue, DesignParameter,
-                                 SparDimension)
+                                 SparDimension, apply_parameter)
+from ..design.problem import EnvelopePoint, SizingProblem, SizingSettings
 from ..errors import InputError
-from .overrides import OverrideError, apply_overrides, path_steps, read_value
-from .store import EvaluationLog
+from ..io.model_file import model_from_data
+from ..io.overrides import OverrideError, apply_overrides, path_steps, read_value
+from ..structure.assembly import assemble
+from ..structure.modes import mass_breakdown
+from .sizing_schema import DesignVariableSpec
 
 SIZING_FIELDS = ("structure.units.<unit>.spar.width_m / height_m",
                  "structure.units.<unit>.spar[<i>].width_m / height_m",
@@ -131,18 +138,20 @@ def sizing_problem(data: dict, source: str, spec: dict, settings: dict, deformed
                    cache: MutableMapping | None = None):
     """The :class:`SizingProblem` of a sizing analysis ``spec`` (its JSON dump) on model
     ``data``, with the study's ``settings`` (JSON dump); also returns the variable specs."""
-    from ..design.problem import EnvelopePoint, SizingProblem, SizingSettings
-    from .model_file import model_from_data
-    from .study_file import DesignVariableSpec
-
     variables = [DesignVariableSpec(**v) for v in spec["variables"]]
     loaded = model_from_data(data, source)
     parameters, lower, upper, initial = resolve_variables(data, variables,
                                                           loaded.unit_families or {})
 
-    def build(values):
-        return model_from_data(apply_overrides(data, design_overrides(variables, values)),
-                               source).aeroelastic()
+    base = loaded.aeroelastic()
+
+    def build(values) -> AeroelasticModel:
+        # the design's values set on the model through its typed parameters: no model file
+        # is rebuilt per design
+        structure = base.base_structure
+        for parameter, value in zip(parameters, values):
+            structure = apply_parameter(structure, parameter, value)
+        return replace(base, base_structure=structure)
 
     points = tuple(EnvelopePoint(np.radians(a), np.radians(p)) for p in spec["phi_st_deg"]
                    for a in spec["alpha_deg"])
@@ -158,19 +167,15 @@ def sizing_problem(data: dict, source: str, spec: dict, settings: dict, deformed
 
 
 def run_sizing(data: dict, source: str, spec: dict, run: dict, settings: dict,
-               checkpoint: str | None) -> dict:
+               log: MutableMapping | None = None) -> dict:
     """One sizing run of a sizing analysis ``spec``.
 
     ``run``: ``driver``, ``geometry`` and optionally ``start``, the design (n,) the driver
     starts from (a warm start; clipped to the bounds) instead of the baseline.
     """
-    from ..design.drivers import ACTIVE, DriverSettings, run_driver
-    from ..structure.assembly import assemble
-    from ..structure.modes import mass_breakdown
-
     problem, variables = sizing_problem(data, source, spec, settings,
                                         run["geometry"] == "deformed",
-                                        EvaluationLog(checkpoint))
+                                        log)
     build, points, initial = problem.build, problem.points, problem.initial
     lower, upper, names = problem.lower, problem.upper, problem.names
     problem_settings = problem.settings
@@ -236,10 +241,9 @@ def run_sizing(data: dict, source: str, spec: dict, run: dict, settings: dict,
             "outputs": outputs}
 
 
-def check_variables(data: dict, variables, families: dict, document, model_path: str) -> None:
-    """Validate the variables of a sizing study against its model (one-line errors)."""
-    from .model_file import model_from_data
-
+def check_variables(data: dict, variables, families: dict, error, model_path: str) -> None:
+    """Validate the variables of a sizing study against its model: ``error(message,
+    path)`` makes the one-line input error naming the study file's field."""
     for index, variable in enumerate(variables):
         where = ("analysis", "variables", index)
         try:
@@ -248,14 +252,14 @@ def check_variables(data: dict, variables, families: dict, document, model_path:
             _link(kinds, paths[0])
             value = variable.initial if variable.initial is not None else float(
                 read_value(data, paths[0]))
-        except OverrideError as error:
-            raise document.error(str(error), (*where, "path")) from None
+        except OverrideError as unknown:
+            raise error(str(unknown), (*where, "path")) from None
         if not variable.min <= value <= variable.max:
-            raise document.error(f"initial value {value:g} is outside [{variable.min:g}, "
-                                 f"{variable.max:g}]", (*where, "initial")) from None
+            raise error(f"initial value {value:g} is outside [{variable.min:g}, "
+                        f"{variable.max:g}]", (*where, "initial")) from None
         for bound in (variable.min, variable.max):
             try:
                 model_from_data(apply_overrides(data, {p: bound for p in paths}), model_path)
-            except InputError as error:
-                raise document.error(f"bound {bound:g} makes the model invalid: {error.field}: "
-                                     f"{error.message}", (*where, "min")) from None
+            except InputError as invalid:
+                raise error(f"bound {bound:g} makes the model invalid: {invalid.field}: "
+                            f"{invalid.message}", (*where, "min")) from None

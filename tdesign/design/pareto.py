@@ -221,20 +221,3 @@ def knee(masses: np.ndarray, costs: np.ndarray) -> int | None:
     distance[[first, last]] = -1.0
     best = int(np.argmax(distance))
     return best if distance[best] > 1e-9 else None     # no knee on a straight front
-
-
-def check_actuator_sweep(analysis, document) -> None:
-    """Validate a Pareto study's actuator sweep against its variables (one-line errors)."""
-    sweep = analysis.actuator_sweep
-    variables = {v.name: v for v in analysis.variables}
-    for position, name in enumerate(sweep.variables):
-        variable = variables[name]
-        paths = variable.paths or [variable.path]
-        if not all(path.endswith("actuator_stiffness_nmprad") for path in paths):
-            raise document.error(f"{name!r} is not an actuator stiffness variable",
-                                 ("analysis", "actuator_sweep", "variables", position))
-        for index, bound in enumerate(sweep.max_nmprad):
-            if bound <= variable.min:
-                raise document.error(f"bound {bound:g} is not above the lower bound "
-                                     f"{variable.min:g} of {name!r}",
-                                     ("analysis", "actuator_sweep", "max_nmprad", index))

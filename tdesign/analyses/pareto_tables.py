@@ -12,10 +12,13 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import yaml
 
-from .pareto import best_run, dominated, epsilons, knee, runs_by_point
-from .sizing_output import write_optimum_model
-from .study_file import LoadedStudy
+from ..design.pareto import best_run, dominated, epsilons, knee, runs_by_point
+from ..io.study_schema import LoadedStudy
+from ..report.plots import pareto_boundary_figure, pareto_front_figure, pareto_trends_figure
+from .base import ReportPage
+from .sizing_tables import write_optimum_model
 
 
 def _where(points: list[dict], indices: list[int]) -> str:
@@ -108,3 +111,63 @@ def write_pareto_outputs(study: LoadedStudy, out: Path, records: list[dict]) -> 
             paths.append(write_optimum_model(study, record, out / "pareto_models" /
                                              f"{sweep}_{index:02d}.yaml"))
     return paths
+
+
+def pareto_section(page: ReportPage) -> None:
+    """Front, envelope boundaries and variable trends of a Pareto study, and the table a
+    reviewer pastes into a design note."""
+    lines, tables = _pareto_section(page.out, page.save)
+    page.lines.extend(lines)
+    page.tables.extend(tables)
+
+
+def _pareto_section(out: Path, save) -> tuple[list[str], list[tuple[str, pd.DataFrame]]]:
+    """Front, envelope boundaries and variable trends of a Pareto study, and the table a
+    reviewer pastes into a design note."""
+    front = pd.read_csv(out / "pareto.csv")
+    lines, tables = [], []
+    if not len(front):
+        return ["no front point finished"], tables
+    baselines = {}
+    for sweep, rows in front.groupby("sweep", sort=False):
+        known = rows.dropna(subset=["baseline_epsilon"])
+        if len(known):
+            baselines[sweep] = (float(known.baseline_epsilon.iloc[-1]),
+                                float(known.baseline_mass_kg.iloc[-1]))
+        on = rows[rows.on_front.astype(bool)].sort_values("epsilon")
+        knee = rows[rows.knee.astype(bool)]
+        text = (f"{sweep.replace('_', ' ')} front: {len(on)} of {len(rows)} points on the "
+                f"front, {int((~rows.feasible.astype(bool)).sum())} infeasible, "
+                f"{int(rows.dominated.astype(bool).sum())} dominated")
+        if len(on) >= 2:
+            first, last = on.iloc[0], on.iloc[-1]
+            slope = (last.mass_kg - first.mass_kg) / (last.epsilon - first.epsilon)
+            unit = "m/s" if sweep == "required_speed" else "N m/rad"
+            text += (f"; mass {first.mass_kg:.3f} -> {last.mass_kg:.3f} kg over "
+                     f"{first.epsilon:g} -> {last.epsilon:g} {unit} ({slope:+.4g} kg per {unit}"
+                     " on average)")
+        if len(knee):
+            text += f"; knee at {knee.epsilon.iloc[0]:g} ({knee.mass_kg.iloc[0]:.3f} kg)"
+        lines.append(text)
+    save(pareto_front_figure(front, baselines), "pareto_front",
+         "Pareto fronts: minimum mass against each requirement (baseline marked)")
+    constraints_path = out / "pareto_constraints.csv"
+    if constraints_path.exists() and constraints_path.stat().st_size > 1:
+        constraints = pd.read_csv(constraints_path)
+        for sweep in dict.fromkeys(constraints.sweep):
+            save(pareto_boundary_figure(constraints, sweep), f"pareto_boundary_{sweep}",
+                 f"Critical speed over the envelope along the {sweep.replace('_', ' ')} front")
+    designs_path = out / "pareto_designs.csv"
+    if designs_path.exists() and designs_path.stat().st_size > 1:
+        designs = pd.read_csv(designs_path)
+        study = yaml.safe_load((out / "study.yaml").read_text())
+        bounds = {v.get("name") or v.get("path") or v["paths"][0]: (v["min"], v["max"])
+                  for v in study["analysis"]["variables"]}
+        save(pareto_trends_figure(designs, bounds), "pareto_trends",
+             "Design variables along the fronts (fraction of each range)")
+        tables.append(("Front designs", designs))
+    note = front[["sweep", "epsilon", "required_flutter_speed_mps", "mass_kg",
+                  "mass_change_pct", "feasible", "on_front", "knee", "binding_points",
+                  "model_yaml"]]
+    tables.insert(0, ("Front points (for the design note)", note))
+    return lines, tables

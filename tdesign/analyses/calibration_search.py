@@ -14,9 +14,19 @@ number; the static deflection does (inversely), so it fixes the model's absolute
 
 from __future__ import annotations
 
+import hashlib
 import json
+from collections.abc import MutableMapping
 
 import numpy as np
+from scipy.optimize import differential_evolution, least_squares, linear_sum_assignment
+
+from ..aeroelastic.analysis import condition_from_degrees
+from ..aeroelastic.static import static_equilibrium, static_equilibrium_full
+from ..io.model_file import model_from_data
+from ..io.overrides import apply_overrides, concrete_paths, read_value
+from ..structure.assembly import assemble
+from ..structure.modes import modal_analysis
 
 LABEL_MISMATCH = 1.0     # residual added when a target gets a mode of another description
 # A description must lead the runner-up by this share of the mode's strain energy before its
@@ -36,7 +46,6 @@ def match_modes(modes, targets: list[dict]) -> list[tuple[dict, float | None, st
     parameters, so the residual does too while modes reorder and trade content.  Returns
     (target, frequency, description, mismatch) per target.
     """
-    from scipy.optimize import linear_sum_assignment
 
     frequencies = np.asarray(modes.frequencies_hz)
     shares = modes.energy_shares
@@ -65,7 +74,6 @@ def match_modes(modes, targets: list[dict]) -> list[tuple[dict, float | None, st
     return pairs
 
 
-
 def matched_modes(data: dict, source: str, targets: list[dict], n_modes: int,
                   extras: list | None = None):
     """(target, frequency, description, mismatch) per target on model ``data``: targets
@@ -75,10 +83,6 @@ def matched_modes(data: dict, source: str, targets: list[dict], n_modes: int,
     ``extras``, if given, receives (symmetry, highest target, [frequencies]) of the modes of
     the model itself (no configuration) that no target took and that lie below the highest
     target of their symmetry."""
-    from ..structure.assembly import assemble
-    from ..structure.modes import modal_analysis
-    from .model_file import model_from_data
-    from .overrides import apply_overrides
 
     found = {}
     keys = [json.dumps(t.get("configuration") or {}, sort_keys=True) for t in targets]
@@ -105,7 +109,6 @@ def _changes(data: dict, parameters: list[dict], log_values: np.ndarray) -> dict
     set their fields, then each ``scale`` multiplies what its fields hold by then (the
     model's value, a path parameter's, or an earlier scale's: overlapping factors
     multiply)."""
-    from .overrides import concrete_paths, read_value
 
     changes: dict[str, float] = {}
     for parameter, value in zip(parameters, np.exp(log_values)):
@@ -127,10 +130,6 @@ def _label(parameter: dict) -> str:
 def overall_scale_problem(data: dict, source: str, spec: dict) -> str | None:
     """Why ``static.fit_by`` of calibration ``spec`` is not an overall scale (``None`` if it
     is): doubling it must leave every natural frequency unchanged."""
-    from ..structure.assembly import assemble
-    from ..structure.modes import modal_analysis
-    from .model_file import model_from_data
-    from .overrides import apply_overrides
 
     parameter = next(p for p in spec["parameters"] if p.get("name") == spec["static"]["fit_by"])
     count = min(spec["n_modes"], 12)
@@ -170,22 +169,13 @@ def _guided(spec: dict, parameters: list[dict], searched: list[int], bounds, sta
 
 
 def calibrate(data: dict, source: str, spec: dict, settings: dict,
-              checkpoint: str | None = None) -> dict:
+              log: MutableMapping | None = None) -> dict:
     """One calibration analysis ``spec`` (its JSON dump) on model ``data``.
 
-    ``checkpoint``: a file the residual of every evaluation is appended to; a re-run (the
+    ``log``: where the residual of every evaluation is kept (the case's evaluation log); a
+    re-run (the
     searches are deterministic) takes them from it instead of recomputing."""
-    import hashlib
 
-    from scipy.optimize import differential_evolution, least_squares
-
-    from ..aeroelastic.analysis import condition_from_degrees
-    from ..aeroelastic.static import static_equilibrium, static_equilibrium_full
-    from ..structure.assembly import assemble
-    from ..structure.modes import modal_analysis
-    from .model_file import model_from_data
-    from .overrides import apply_overrides, read_value
-    from .store import EvaluationLog
 
     parameters = spec["parameters"]
     start = np.array([np.log(float(read_value(data, p["path"]))) if p.get("path") else 0.0
@@ -240,7 +230,7 @@ def calibrate(data: dict, source: str, spec: dict, settings: dict,
             residual.append(static["weight"] * np.log(ratio))
         return np.array(residual), values, pairs, deflection, extras
 
-    log = EvaluationLog(checkpoint)
+    log = {} if log is None else log
 
     def residuals(log_values: np.ndarray) -> np.ndarray:
         # the overall scale (``fit_by``) is not searched here: the static target sets it

@@ -1,12 +1,12 @@
-"""Convergence checks of a study's critical case: more modes, refined meshes, other cores.
+"""Convergence checks: a critical speed is only as good as the discretisation under it.
 
-A critical speed is only as good as the discretisation under it.  After the cases of a
-flutter, envelope or sweep study have run, the case with the lowest flutter speed is run
-again on a larger modal basis (``outputs.convergence_modes``) and on refined lattices and
-other vortex cores (``outputs.convergence_mesh``).  Each re-run is a case of the results store
-(its key adds what changed), so an interrupted study does not redo it.  The mesh check fits
-``V(h) = V_inf + C h^p`` (``h ~ 1 / refinement``) through its three finest refinements:
-Richardson's estimate of the converged speed with the observed order ``p``.
+After the cases of a flutter, envelope or sweep study have run, the case with the lowest
+flutter speed is run again on a larger modal basis (``outputs.convergence_modes``) and on
+refined lattices and other vortex cores (``outputs.convergence_mesh``); the optima of a sizing
+or Pareto study are run at their active points on the same lattices and basis.  Each re-run is
+a case of the results store (its key adds what changed), so an interrupted study does not redo
+it.  The mesh check fits ``V(h) = V_inf + C h^p`` (``h ~ 1 / refinement``) through its three
+finest refinements: Richardson's estimate of the converged speed with the observed order ``p``.
 """
 
 from __future__ import annotations
@@ -20,12 +20,10 @@ import pandas as pd
 from scipy.optimize import brentq
 
 from ..geometry.mesh import mesh_geometry
-from .cases import Case, case_payload
-from .executors import run_cases
-from .model_file import mesh_variant, model_from_data
-from .overrides import apply_overrides
-from .pareto import best_run, runs_by_point
-from .study_file import LoadedStudy
+from ..io.model_file import mesh_variant, model_from_data
+from ..io.overrides import apply_overrides
+from ..io.study_schema import LoadedStudy
+from .base import Case, ReportPage, RunContext
 
 
 def richardson(refinements, values) -> tuple[float | None, float | None]:
@@ -62,7 +60,7 @@ def richardson(refinements, values) -> tuple[float | None, float | None]:
 
 def _critical(cases: list[Case], finished: dict) -> tuple[float, Case] | None:
     flutter = [(finished[c.key]["outputs"]["flutter_speed_mps"], c.index, c) for c in cases
-               if c.kind == "flutter" and finished[c.key]["status"] in ("ok", "diverged")
+               if finished[c.key]["status"] in ("ok", "diverged")
                and finished[c.key]["outputs"].get("flutter_speed_mps") is not None]
     if not flutter:
         return None
@@ -70,15 +68,20 @@ def _critical(cases: list[Case], finished: dict) -> tuple[float, Case] | None:
     return speed, case
 
 
-def _rerun(study: LoadedStudy, case: Case, store, finished: dict, scheduler, on_result,
-           change: dict, tag: str) -> dict:
-    """The record of ``case`` with ``change`` in its settings, run if not stored yet."""
-    payload = case_payload(study, case, str(store.cases_dir))
+def _variant(context: RunContext, case: Case, change: dict, tag: str) -> dict:
+    """The payload of ``case`` with ``change`` in its settings; its key adds ``tag``."""
+    payload = context.payload(case)
     payload["settings"] = {**payload["settings"], **change}
     payload["key"] = hashlib.sha256(f"{case.key}:{tag}".encode()).hexdigest()[:32]
-    if payload["key"] not in finished:
-        run_cases([payload], 1, scheduler, on_result, finished=finished)
-    return finished[payload["key"]]
+    return payload
+
+
+def _run(context: RunContext, payloads: list[dict]) -> list[dict]:
+    """The records of ``payloads``, running those not in the store yet (all at once)."""
+    pending = [p for p in payloads if p["key"] not in context.finished]
+    context.add_work(len(pending))
+    context.run_payloads(pending)
+    return [context.finished[p["key"]] for p in payloads]
 
 
 def _where(case: Case) -> dict:
@@ -86,35 +89,36 @@ def _where(case: Case) -> dict:
                                     if not isinstance(v, (dict, list))}}
 
 
-def check_modal_convergence(study: LoadedStudy, out: Path, cases: list[Case],
-                            finished: dict, store, workers, scheduler,
-                            on_result) -> list[Path]:
+def check_critical_case(context: RunContext, cases: list[Case]) -> list[Path]:
+    """The checks ``outputs.convergence_modes`` and ``outputs.convergence_mesh`` ask for, on
+    the case with the lowest flutter speed of a flutter, envelope or sweep study."""
+    outputs = context.study.spec.outputs
+    critical = _critical(cases, context.finished)
+    if critical is None:
+        return []
+    files = []
+    if outputs.convergence_modes:
+        files.append(check_modal_convergence(context, *critical))
+    if outputs.convergence_mesh:
+        files.append(check_mesh_convergence(context, *critical))
+    return files
+
+
+def check_modal_convergence(context: RunContext, speed: float, case: Case) -> Path:
     """The critical case again on ``outputs.convergence_modes`` modes (the load-dependent
     terms of the full linearisation need more modes than the structure's frequencies
     suggest); writes ``modal_convergence.csv``."""
-    critical = _critical(cases, finished)
-    if critical is None:
-        return []
-    speed, case = critical
+    study = context.study
     modes = study.spec.outputs.convergence_modes
-    check = _rerun(study, case, store, finished, scheduler, on_result, {"n_modes": modes},
-                   f"modes={modes}")
+    check, = _run(context, [_variant(context, case, {"n_modes": modes}, f"modes={modes}")])
     checked = (check.get("outputs") or {}).get("flutter_speed_mps")
     row = {**_where(case), "n_modes": study.spec.settings.n_modes, "flutter_speed_mps": speed,
            "check_modes": modes, "check_speed_mps": checked,
            "change_pct": None if checked is None else 100 * (checked / speed - 1),
            "check_status": check["status"]}
-    path = out / "modal_convergence.csv"
+    path = context.out / "modal_convergence.csv"
     pd.DataFrame([row]).to_csv(path, index=False)
-    return [path]
-
-
-def mesh_convergence_runs(study: LoadedStudy) -> int:
-    """How many cases the mesh check of a flutter, envelope or sweep study adds."""
-    spec = study.spec.outputs.convergence_mesh
-    own = study.spec.settings.mesh_refinement
-    return (sum(r != own for r in spec.refinements)
-            + sum(c != _study_core(study) for c in spec.core_fractions))
+    return path
 
 
 def _study_core(study: LoadedStudy) -> float:
@@ -127,23 +131,25 @@ def _panels(study: LoadedStudy, refinement: float) -> int:
     return mesh_geometry(model_from_data(data, study.model_path).geometry).n_panels
 
 
-def check_mesh_convergence(study: LoadedStudy, out: Path, cases: list[Case], finished: dict,
-                           store, workers, scheduler, on_result) -> list[Path]:
+def check_mesh_convergence(context: RunContext, speed: float, case: Case) -> Path:
     """The critical case on every refinement and vortex core of ``outputs.convergence_mesh``;
     writes ``mesh_convergence.csv``: one row per run (``kind`` refinement or core, the
     study's own run among them), then a ``richardson`` row with the estimate, its observed
     order and the study value's error against it."""
-    critical = _critical(cases, finished)
-    if critical is None:
-        return []
-    speed, case = critical
+    study = context.study
     spec = study.spec.outputs.convergence_mesh
     own_refinement = study.spec.settings.mesh_refinement
     own_core = _study_core(study)
-    own = finished[case.key]
+    runs = [("refinement", r, own_core, None if r == own_refinement else _variant(
+        context, case, {"mesh_refinement": r}, f"mesh={r:g}"))
+        for r in sorted(set(spec.refinements) | {own_refinement})]
+    runs += [("core", own_refinement, c, None if c == own_core else _variant(
+        context, case, {"vortex_core_fraction": c}, f"mesh={own_refinement:g}:core={c:g}"))
+        for c in sorted(set(spec.core_fractions) | {own_core})]
+    checks = iter(_run(context, [payload for *_, payload in runs if payload is not None]))
     rows = []
-
-    def add(kind: str, refinement: float, core: float, record: dict) -> None:
+    for kind, refinement, core, payload in runs:
+        record = context.finished[case.key] if payload is None else next(checks)
         outputs = record.get("outputs") or {}
         value = outputs.get("flutter_speed_mps")
         rows.append({**_where(case), "kind": kind, "refinement": refinement,
@@ -153,17 +159,6 @@ def check_mesh_convergence(study: LoadedStudy, out: Path, cases: list[Case], fin
                      "critical_mode": outputs.get("critical_mode"),
                      "change_pct": None if value is None else 100 * (value / speed - 1),
                      "status": record["status"], "observed_order": None})
-
-    for refinement in sorted(set(spec.refinements) | {own_refinement}):
-        record = own if refinement == own_refinement else _rerun(
-            study, case, store, finished, scheduler, on_result,
-            {"mesh_refinement": refinement}, f"mesh={refinement:g}")
-        add("refinement", refinement, own_core, record)
-    for core in sorted(set(spec.core_fractions) | {own_core}):
-        record = own if core == own_core else _rerun(
-            study, case, store, finished, scheduler, on_result,
-            {"vortex_core_fraction": core}, f"mesh={own_refinement:g}:core={core:g}")
-        add("core", own_refinement, core, record)
     refined = [r for r in rows if r["kind"] == "refinement"]
     limit, order = richardson([r["refinement"] for r in refined],
                               [r["flutter_speed_mps"] for r in refined])
@@ -174,9 +169,35 @@ def check_mesh_convergence(study: LoadedStudy, out: Path, cases: list[Case], fin
                  "status": "ok" if limit is not None else "no_asymptotic_range",
                  "observed_order": order,
                  "mesh_error_pct": None if limit is None else 100 * (speed / limit - 1)})
-    path = out / "mesh_convergence.csv"
+    path = context.out / "mesh_convergence.csv"
     pd.DataFrame(rows).to_csv(path, index=False)
-    return [path]
+    return path
+
+
+def report_critical_case(page: ReportPage) -> None:
+    """The report lines and table of the critical case's checks."""
+    modal = page.csv("modal_convergence")
+    if modal is not None:
+        page.lines.extend(_convergence_lines(modal))
+    mesh = page.csv("mesh_convergence")
+    if mesh is not None:
+        page.lines.extend(mesh_convergence_lines(mesh))
+        page.tables.append(("Mesh and vortex-core convergence of the critical case", mesh))
+
+
+def _convergence_lines(checks: pd.DataFrame) -> list[str]:
+    lines = []
+    for row in checks.itertuples():
+        where = ", ".join(f"{name.removesuffix('_deg')} {getattr(row, name):g} deg"
+                          for name in ("alpha_deg", "phi_st_deg") if hasattr(row, name))
+        variant = ", ".join(str(getattr(row, name)) for name in ("geometry", "linearization")
+                            if hasattr(row, name))
+        checked = (f"{row.check_speed_mps:.4g} m/s on {row.check_modes} modes "
+                   f"({row.change_pct:+.2f} %)" if pd.notna(row.check_speed_mps)
+                   else f"no flutter on {row.check_modes} modes ({row.check_status})")
+        lines.append(f"modal convergence, case {row.case} ({', '.join(filter(None, (where, variant)))}): "
+                     f"{row.flutter_speed_mps:.4g} m/s on {row.n_modes} modes, {checked}")
+    return lines
 
 
 def mesh_convergence_lines(table: pd.DataFrame) -> list[str]:
@@ -218,37 +239,23 @@ def mesh_convergence_lines(table: pd.DataFrame) -> list[str]:
     return lines
 
 
-def _optima(study: LoadedStudy, cases: list[Case], finished: dict) -> list[tuple]:
-    """``(label, case, outputs)`` of every optimum to check: each sizing run, or the run that
-    stands for each point of a Pareto front."""
-    by_key = {c.key: c for c in cases}
-    if study.spec.analysis.kind == "sizing":
-        return [(f"{o['driver']}_{o['geometry']}", c, o) for c in cases
-                if (o := finished[c.key].get("outputs") or {}).get("points")]
-    optima = []
-    for (sweep, point), group in runs_by_point([finished[c.key] for c in cases]).items():
-        record = best_run(group)
-        if record is not None and (record.get("outputs") or {}).get("points"):
-            optima.append((f"{sweep}_{point}", by_key[record["key"]], record["outputs"]))
-    return optima
-
-
-def check_sizing_mesh_convergence(study: LoadedStudy, out: Path, cases: list[Case],
-                                  finished: dict, store, workers, scheduler,
-                                  on_result) -> list[Path]:
-    """Every optimum of a sizing study (each run) or a Pareto study (the run of each front
-    point) at its active envelope points (those whose constraint binds; the critical point if
-    none does), through the flutter analysis on each refinement of
-    ``outputs.convergence_mesh`` and, with ``outputs.convergence_modes``, on that many modes:
-    an optimum counts only if it still clears its requirement on a refined model, where another
-    active point may become the critical one.  Writes ``sizing_mesh_convergence.csv``: one row
-    per optimum, point and lattice (``kind`` refinement, or modes), then a ``richardson`` row
-    per optimum and point, with the margin on each."""
+def check_optima(context: RunContext, optima: list[tuple[str, Case, dict]]) -> list[Path]:
+    """Every optimum ``(label, case, outputs)`` of a sizing study (each run) or a Pareto study
+    (the run of each front point) at its active envelope points (those whose constraint
+    binds; the critical point if none does), through the flutter analysis on each refinement
+    of ``outputs.convergence_mesh`` and, with ``outputs.convergence_modes``, on that many
+    modes: an optimum counts only if it still clears its requirement on a refined model, where
+    another active point may become the critical one.  Writes ``sizing_mesh_convergence.csv``:
+    one row per optimum, point and lattice (``kind`` refinement, or modes), then a
+    ``richardson`` row per optimum and point, with the margin on each."""
+    study = context.study
     spec = study.spec.outputs.convergence_mesh
     modes = study.spec.outputs.convergence_modes
+    if spec is None and modes is None:
+        return []
     analysis = study.spec.analysis
-    rows = []
-    for run, case, outputs in _optima(study, cases, finished):
+    planned = []          # (where, [(kind, refinement, payload)])
+    for run, case, outputs in optima:
         critical = min(outputs["points"], key=lambda p: p["optimum_speed_mps"])
         checked = [p for p in outputs["points"] if p.get("active")] or [critical]
         required = outputs["required_speed_mps"]
@@ -272,39 +279,50 @@ def check_sizing_mesh_convergence(study: LoadedStudy, out: Path, cases: list[Cas
             if modes:
                 lattices.append(("modes", own, {"n_modes": modes},
                                  f"{case.key}:optimum:modes={modes}{suffix}"))
-            values = []
-            for kind, refinement, change, tag in lattices:
-                payload = {"model_data": data, "model_path": study.model_path,
-                           "kind": "flutter", "parameters": parameters, "overrides": {},
-                           "settings": {**settings, **change}, "index": case.index,
-                           "model_hash": study.model_hash, "checkpoint": None,
-                           "key": hashlib.sha256(tag.encode()).hexdigest()[:32]}
-                if payload["key"] not in finished:
-                    run_cases([payload], 1, scheduler, on_result, finished=finished)
-                check = finished[payload["key"]]
-                speed = (check.get("outputs") or {}).get("flutter_speed_mps")
-                if kind == "refinement":
-                    values.append((refinement, speed))
-                rows.append({**where, "kind": kind, "refinement": refinement,
-                             "n_modes": payload["settings"]["n_modes"],
-                             "panels": _panels(study, refinement), "flutter_speed_mps": speed,
-                             "margin_pct": None if speed is None
-                             else 100 * (speed / required - 1),
-                             "meets": None if speed is None else bool(speed >= required),
-                             "status": check["status"], "observed_order": None})
-            limit, order = richardson(*zip(*values)) if len(values) >= 3 else (None, None)
-            rows.append({**where, "kind": "richardson", "refinement": math.inf,
-                         "n_modes": study.spec.settings.n_modes, "panels": None,
-                         "flutter_speed_mps": limit,
-                         "margin_pct": None if limit is None else 100 * (limit / required - 1),
-                         "meets": None if limit is None else bool(limit >= required),
-                         "status": "ok" if limit is not None else "no_asymptotic_range",
-                         "observed_order": order})
+            planned.append((where, [(kind, refinement, {
+                "model_data": data, "model_path": study.model_path, "kind": "flutter",
+                "parameters": parameters, "overrides": {}, "settings": {**settings, **change},
+                "index": case.index, "model_hash": study.model_hash, "checkpoint": None,
+                "key": hashlib.sha256(tag.encode()).hexdigest()[:32]})
+                for kind, refinement, change, tag in lattices]))
+    checks = iter(_run(context, [payload for _, runs in planned for *_, payload in runs]))
+    rows = []
+    for where, runs in planned:
+        required = where["required_speed_mps"]
+        values = []
+        for kind, refinement, payload in runs:
+            check = next(checks)
+            speed = (check.get("outputs") or {}).get("flutter_speed_mps")
+            if kind == "refinement":
+                values.append((refinement, speed))
+            rows.append({**where, "kind": kind, "refinement": refinement,
+                         "n_modes": payload["settings"]["n_modes"],
+                         "panels": _panels(study, refinement), "flutter_speed_mps": speed,
+                         "margin_pct": None if speed is None
+                         else 100 * (speed / required - 1),
+                         "meets": None if speed is None else bool(speed >= required),
+                         "status": check["status"], "observed_order": None})
+        limit, order = richardson(*zip(*values)) if len(values) >= 3 else (None, None)
+        rows.append({**where, "kind": "richardson", "refinement": math.inf,
+                     "n_modes": study.spec.settings.n_modes, "panels": None,
+                     "flutter_speed_mps": limit,
+                     "margin_pct": None if limit is None else 100 * (limit / required - 1),
+                     "meets": None if limit is None else bool(limit >= required),
+                     "status": "ok" if limit is not None else "no_asymptotic_range",
+                     "observed_order": order})
     if not rows:
         return []
-    path = out / "sizing_mesh_convergence.csv"
+    path = context.out / "sizing_mesh_convergence.csv"
     pd.DataFrame(rows).to_csv(path, index=False)
     return [path]
+
+
+def report_optima(page: ReportPage) -> None:
+    """The report lines and table of the optima's checks."""
+    table = page.csv("sizing_mesh_convergence")
+    if table is not None:
+        page.lines.extend(sizing_mesh_lines(table))
+        page.tables.append(("Each optimum at its critical point on refined lattices", table))
 
 
 def sizing_mesh_lines(table: pd.DataFrame) -> list[str]:

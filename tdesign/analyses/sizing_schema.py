@@ -1,0 +1,54 @@
+"""The study-schema parts sizing and Pareto studies share: design variables, the envelope,
+the critical-speed search and the driver limits."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field, model_validator
+
+from ..io.schema_types import Count, Number, PositiveNumber, Strict
+from ..io.study_schema import AngleDeg, SizingLinearization
+
+Driver = Literal["slsqp", "trust-constr", "ipopt", "scp"]
+
+
+class DesignVariableSpec(Strict):
+    """One design variable: a number that sets one or several (linked) model fields."""
+
+    name: str | None = Field(None, description="name in reports (default: the path)")
+    path: str | None = Field(None, description="model field it sets (see Sizing)")
+    paths: list[str] | None = Field(None, min_length=1, description="several fields set to "
+                                    "the same value (linked), instead of `path`")
+    min: Annotated[Number, Field(ge=0.0)] = Field(description="lower bound")
+    max: PositiveNumber = Field(description="upper bound")
+    initial: Number | None = Field(None, description="starting value (default: the model's)")
+
+    @model_validator(mode="after")
+    def _one_path(self) -> "DesignVariableSpec":
+        if (self.path is None) == (self.paths is None):
+            raise ValueError("give either `path` or `paths`")
+        if self.min >= self.max:
+            raise ValueError("min must be below max")
+        return self
+
+
+class EnvelopeSizingSpec(Strict):
+    """What sizing and Pareto studies share: variables, envelope, search and driver limits."""
+
+    variables: list[DesignVariableSpec] = Field(min_length=1, description="design variables")
+    alpha_deg: list[AngleDeg] = Field(min_length=1, description="envelope angles of attack")
+    phi_st_deg: list[AngleDeg] = Field(min_length=1, description="envelope settings (deg)")
+    linearization: SizingLinearization = Field(
+        "full", description="full, classical or corrected (exact has no gradients on "
+        "physical DOFs)")
+    speed_max_mps: PositiveNumber | None = Field(None, description="upper end of each "
+                                                 "critical-speed search (default 1.5 V_req)")
+    n_speeds: Annotated[int, Field(ge=4, le=400)] = Field(40, description="search grid points")
+    max_iterations: Count = Field(60, description="driver iterations per basis")
+    basis_updates: Annotated[int, Field(ge=0, le=20)] = Field(
+        6, description="refreshes of the Ritz basis at the optimum, at most")
+
+    def _check_speed_max(self, required: float) -> None:
+        if self.speed_max_mps is not None and self.speed_max_mps <= required:
+            raise ValueError(f"speed_max_mps must exceed the required speed {required:g} m/s")

@@ -1,0 +1,182 @@
+"""Tables and model files of a sizing study.
+
+``sizing_runs`` (one row per driver and geometry), ``sizing_designs`` (variables: bounds,
+baseline, each run's optimum), ``sizing_constraints`` (per run and envelope point: baseline and
+optimum critical speed, margin, activity), ``sizing_history`` (every evaluated design) and
+``sizing_mass_breakdown``; the optimum of every run as a model file in ``optimum_models/``
+and the primary one -- the first feasible deformed-geometry run, else the first feasible run
+-- as ``optimum_model.yaml``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+import yaml
+
+from .. import __version__
+from ..io.overrides import apply_overrides
+from ..io.study_schema import LoadedStudy
+from ..io.tables import write_table
+from ..report.plots import mass_breakdown_figure, sizing_boundary_figure, sizing_history_figure
+from .base import ReportPage
+
+
+def run_name(outputs: dict) -> str:
+    return f"{outputs['driver']}_{outputs['geometry']}"
+
+
+def sizing_tables(records: list[dict]) -> dict[str, pd.DataFrame]:
+    """The sizing tables from the case records (runs that failed are listed in ``runs``)."""
+    runs, designs, constraints, history, breakdown = [], {}, [], [], []
+    for record in records:
+        outputs = record.get("outputs") or {}
+        parameters = record.get("inputs", {}).get("parameters", {})
+        name = f"{parameters.get('driver')}_{parameters.get('geometry')}"
+        runs.append({"run": name, "driver": parameters.get("driver"),
+                     "geometry": parameters.get("geometry"), "status": record["status"],
+                     **{k: outputs.get(k) for k in (
+                         "started_from", "feasible", "mass_kg", "baseline_mass_kg", "mass_change_pct",
+                         "min_speed_mps", "required_speed_mps", "evaluations",
+                         "designs_evaluated", "basis_updates", "static_solves")},
+                     "message": record["message"]})
+        if not outputs:
+            continue
+        for variable in outputs["variables"]:
+            row = designs.setdefault(variable["name"], {
+                "variable": variable["name"], "lower": variable["lower"],
+                "upper": variable["upper"], "baseline": variable["baseline"]})
+            row[name] = variable["optimum"]
+            row[f"{name}_at_bound"] = variable["at_bound"]
+        constraints.extend({"run": name, **point} for point in outputs["points"])
+        history.extend({"run": name, **{k: v for k, v in entry.items() if k != "values"}}
+                       for entry in outputs["history"])
+        for which in ("baseline", "optimum"):
+            if which == "baseline" and any(r["run"] == "baseline" for r in breakdown):
+                continue
+            label = "baseline" if which == "baseline" else name
+            breakdown.extend({"run": label, **row}
+                             for row in outputs["mass_breakdown"][which])
+    return {"sizing_runs": pd.DataFrame(runs),
+            "sizing_designs": pd.DataFrame(list(designs.values())),
+            "sizing_constraints": pd.DataFrame(constraints),
+            "sizing_history": pd.DataFrame(history),
+            "sizing_mass_breakdown": pd.DataFrame(breakdown)}
+
+
+def primary_run(records: list[dict]) -> dict | None:
+    """The record whose optimum is ``optimum_model.yaml``."""
+    feasible = [r for r in records if r["status"] == "ok" and r.get("outputs")]
+    deformed = [r for r in feasible if r["outputs"]["geometry"] == "deformed"]
+    return (deformed or feasible or [None])[0]
+
+
+def write_optimum_model(study: LoadedStudy, record: dict, path: Path) -> Path:
+    outputs = record["outputs"]
+    data = apply_overrides(study.model_data, outputs["overrides"])
+    header = (f"# {study.model.spec.name}: optimum of sizing study {study.spec.name}, driver "
+              f"{outputs['driver']}, {outputs['geometry']} geometry (tdesign {__version__})\n"
+              f"# mass {outputs['mass_kg']:.6g} kg (baseline {outputs['baseline_mass_kg']:.6g}"
+              f" kg); lowest critical speed {outputs['min_speed_mps']:.6g} m/s, required "
+              f"{outputs['required_speed_mps']:.6g} m/s\n# sized fields: "
+              + ", ".join(f"{k} = {v:.6g}" for k, v in outputs["overrides"].items()) + "\n")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(header + yaml.safe_dump(data, sort_keys=False))
+    return path
+
+
+def write_sizing_outputs(study: LoadedStudy, out: Path, records: list[dict]) -> list[Path]:
+    paths = []
+    for name, frame in sizing_tables(records).items():
+        paths.extend(write_table(out, name, frame, study.spec.outputs.tables))
+    for record in records:
+        if record.get("outputs"):
+            paths.append(write_optimum_model(study, record, out / "optimum_models" /
+                                             f"{run_name(record['outputs'])}.yaml"))
+    primary = primary_run(records)
+    if primary is not None:
+        paths.append(write_optimum_model(study, primary, out / "optimum_model.yaml"))
+    return paths
+
+
+def sizing_section(page: ReportPage) -> None:
+    """Figures, summary lines and tables of a sizing study (from its CSV tables)."""
+    lines, tables = _sizing_section(page.out, page.save)
+    page.lines.extend(lines)
+    page.tables.extend(tables)
+
+
+def _sizing_section(out: Path, save) -> tuple[list[str], list[tuple[str, pd.DataFrame]]]:
+    runs = pd.read_csv(out / "sizing_runs.csv")
+    tables = [("Sizing runs", runs)]
+    lines = []
+    for row in runs.itertuples():
+        lines.append(f"{row.run}: {row.message}")
+    paths = {name: out / f"{name}.csv" for name in ("sizing_designs", "sizing_constraints",
+                                                     "sizing_history",
+                                                     "sizing_mass_breakdown")}
+    frames = {name: pd.read_csv(path) for name, path in paths.items()
+              if path.exists() and path.stat().st_size > 1}
+    constraints = frames.get("sizing_constraints")
+    if constraints is not None and len(constraints):
+        save(sizing_boundary_figure(constraints), "sizing_boundary",
+             "Critical speed over the envelope: baseline and optima")
+        lines += _deformed_comparison(runs, constraints)
+        active = constraints[constraints["active"].astype(str) == "True"]
+        tables.append(("Active envelope points (margin <= 0.2 %)",
+                       active[["run", "alpha_deg", "phi_st_deg", "optimum_speed_mps",
+                               "optimum_kind", "optimum_frequency_hz", "optimum_mode"]]))
+        tables.append(("Constraint activity per envelope point", constraints))
+    if "sizing_history" in frames and len(frames["sizing_history"]):
+        save(sizing_history_figure(frames["sizing_history"]), "sizing_history",
+             "Convergence history")
+    if "sizing_mass_breakdown" in frames and len(frames["sizing_mass_breakdown"]):
+        save(mass_breakdown_figure(frames["sizing_mass_breakdown"]), "sizing_mass",
+             "Mass breakdown: baseline and optima")
+        tables.append(("Mass breakdown", frames["sizing_mass_breakdown"]))
+    if "sizing_designs" in frames:
+        tables.insert(1, ("Optimum designs", frames["sizing_designs"]))
+    return lines, tables
+
+
+def _deformed_comparison(runs: pd.DataFrame, constraints: pd.DataFrame) -> list[str]:
+    """How the deformed-geometry optimum differs from the initial-geometry one."""
+    lines = []
+    done = runs[runs["status"] == "ok"]
+    for deformed in done[done["geometry"] == "deformed"].itertuples():
+        initial = done[(done["geometry"] == "initial") & (done["driver"] == deformed.driver)]
+        if not len(initial):
+            initial = done[done["geometry"] == "initial"]
+        if not len(initial):
+            continue
+        reference = initial.iloc[0]
+        change = 100 * (deformed.mass_kg / reference.mass_kg - 1)
+        points = constraints[(constraints["run"] == deformed.run)
+                             & (constraints["active"].astype(str) == "True")]
+        before = constraints[(constraints["run"] == reference.run)
+                             & (constraints["active"].astype(str) == "True")]
+        lines.append(
+            f"deformed vs initial geometry ({deformed.run} vs {reference.run}): mass "
+            f"{deformed.mass_kg:.4g} vs {reference.mass_kg:.4g} kg ({change:+.2f} %); active "
+            "points with the static deformation: " + (", ".join(
+                f"alpha {r.alpha_deg:+g} / phi_st {r.phi_st_deg:+g}" for r in
+                points.itertuples()) or "none") + "; on the initial geometry: " + (", ".join(
+                    f"alpha {r.alpha_deg:+g} / phi_st {r.phi_st_deg:+g}" for r in
+                    before.itertuples()) or "none"))
+        started = constraints[constraints["run"] == deformed.run]
+        if getattr(deformed, "started_from", None) == reference.run and \
+                "start_speed_mps" in started:
+            # the warm start is the initial-geometry optimum: where it fails with the static
+            # deformation is what moves the optimum
+            short = started[started.start_speed_mps < started.required_speed_mps]
+            lines.append(
+                f"{reference.run}'s optimum with the static deformation: lowest critical speed "
+                f"{started.start_speed_mps.min():.4g} m/s (required "
+                f"{started.required_speed_mps.iloc[0]:.4g}); short at " + (", ".join(
+                    f"alpha {r.alpha_deg:+g} / phi_st {r.phi_st_deg:+g} "
+                    f"({r.start_speed_mps:.2f} m/s, "
+                    f"{100 * (r.start_speed_mps / r.required_speed_mps - 1):+.1f} %)"
+                    for r in short.sort_values("start_speed_mps").itertuples())
+                    or "no point: it stays feasible"))
+    return lines

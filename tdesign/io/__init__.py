@@ -1,0 +1,1 @@
+"""File formats: bounded, safe YAML; the model and structure files; parameter paths."""
