@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from derivatives import central
 from tdesign.aero.flight import FlightCondition
 from tdesign.aero.steady import aerodynamic_system, velocities_at_segments
 from tdesign.aero.lattice import build_lattice
@@ -310,16 +311,17 @@ def test_corrected_eq12_is_exact_for_a_rigid_rotation_with_the_wake(ttail):
     moving = base.coupling.segments.displacement_matrix(base.n_dof) @ rotations
     turned = np.zeros((3, 3))
     h = 1e-5
+    def rotated(k: int, angle: float) -> np.ndarray:
+        # the lattice turned rigidly about axis k with its wake turned along
+        lattice = base.rebuild(angle * rotations[:, k])
+        wake = rotation_matrix(np.eye(3)[k], angle) @ lattice.wake_direction
+        lattice = build_lattice(lattice.mesh, wake, lattice.core_fraction,
+                                lattice.segment_twins)
+        state = solve_steady(aerodynamic_system(lattice), base.condition)
+        return moving.T @ state.segment_forces.reshape(-1)
+
     for k in range(3):
-        forces = []
-        for sign in (1.0, -1.0):
-            lattice = base.rebuild(sign * h * rotations[:, k])
-            wake = rotation_matrix(np.eye(3)[k], sign * h) @ lattice.wake_direction
-            lattice = build_lattice(lattice.mesh, wake, lattice.core_fraction,
-                                    lattice.segment_twins)
-            state = solve_steady(aerodynamic_system(lattice), base.condition)
-            forces.append(moving.T @ state.segment_forces.reshape(-1))
-        turned[:, k] = (forces[0] - forces[1]) / (2 * h)
+        turned[:, k] = central(lambda angle: rotated(k, angle), h)
     corrected = linearisation_base(model, condition, "corrected", assembly).linearise(
         rotations)[0]
     eq12 = base.linearise(rotations)[0]

@@ -10,6 +10,7 @@ import pytest
 import yaml
 
 from figures import assert_drawn_figure
+from derivatives import central
 from tdesign.aeroelastic.analysis import FlutterSettings, flutter_analysis
 from tdesign.aero.flight import FlightCondition
 from tdesign.design.critical import critical_speed, speed_gradient
@@ -67,10 +68,8 @@ def test_modal_damping_derivative_matches_central_differences():
     d_mass = (lambda a: a + a.T)(0.1 * rng.normal(size=(6, 6)))
     reduced = reduced_structure(stiffness, mass, 0.02)
     analytic = damping_derivative(reduced, d_stiffness, d_mass)
-    h = 1e-6
-    numeric = (reduced_structure(stiffness + h * d_stiffness, mass + h * d_mass, 0.02).damping
-               - reduced_structure(stiffness - h * d_stiffness, mass - h * d_mass, 0.02)
-               .damping) / (2 * h)
+    numeric = central(lambda h: reduced_structure(stiffness + h * d_stiffness,
+                                                  mass + h * d_mass, 0.02).damping, 1e-6)
     assert np.abs(analytic - numeric).max() <= 1e-6 * np.abs(numeric).max()
     # modal damping: Psi^T D~ Psi = 2 zeta Omega exactly
     psi = reduced.vectors
@@ -99,17 +98,15 @@ def test_flutter_speed_and_mass_gradients_match_central_differences():
     base = problem.evaluate(x0)
     assert set(base.kinds) == {"flutter"}
     for i in range(problem.size):
+        direction = np.eye(problem.size)[i]
         h = 1e-4 * (problem.upper[i] - problem.lower[i])
-        up, down = x0.copy(), x0.copy()
-        up[i] += h
-        down[i] -= h
-        plus, minus = problem.evaluate(up), problem.evaluate(down)
-        numeric = (plus.speeds - minus.speeds) / (2 * h)
+        numeric = central(lambda t: problem.evaluate(x0 + t * direction).speeds, h)
         scale = np.abs(numeric).max()
         assert np.abs(base.speed_gradients[:, i] - numeric).max() <= 1e-4 * scale, \
             problem.names[i]
-        assert base.mass_gradient[i] == pytest.approx((plus.mass - minus.mass) / (2 * h),
-                                                      rel=1e-6, abs=1e-9)
+        assert base.mass_gradient[i] == pytest.approx(
+            central(lambda t: problem.evaluate(x0 + t * direction).mass, h), rel=1e-6,
+            abs=1e-9)
 
 
 @pytest.mark.slow
@@ -126,11 +123,9 @@ def test_deformed_geometry_gradient_includes_the_change_of_the_static_deformatio
     initial = dsm_problem(variables=VARIABLES[1:3], points=((4.0, 6.0),)).evaluate(x0)
     assert base.speeds[0] != pytest.approx(initial.speeds[0], rel=1e-3)
     for i in range(problem.size):
-        h = 1e-3 * (problem.upper[i] - problem.lower[i])
-        up, down = x0.copy(), x0.copy()
-        up[i] += h
-        down[i] -= h
-        numeric = (problem.evaluate(up).speeds[0] - problem.evaluate(down).speeds[0]) / (2 * h)
+        direction = np.eye(problem.size)[i]
+        numeric = central(lambda t: problem.evaluate(x0 + t * direction).speeds[0],
+                          1e-3 * (problem.upper[i] - problem.lower[i]))
         assert base.speed_gradients[0, i] == pytest.approx(numeric, rel=0.03), problem.names[i]
     assert abs(base.speed_gradients[0, 1]) > 5.0 * abs(initial.speed_gradients[0, 1])
 
@@ -155,8 +150,7 @@ def test_divergence_speed_gradient_matches_central_differences():
     assert critical.speed == pytest.approx(lowest, rel=1e-12)
     analytic = speed_gradient(critical, reduced, cq, cqdot, 1.0,
                               [(d_stiffness, np.zeros((3, 3)))])[0]
-    h = 1e-5
-    numeric = (point(h)[1].speed - point(-h)[1].speed) / (2 * h)
+    numeric = central(lambda h: point(h)[1].speed, 1e-5)
     assert analytic == pytest.approx(numeric, rel=1e-6)
 
 
@@ -390,3 +384,20 @@ def test_a_design_set_through_its_parameters_is_the_model_its_model_file_gives()
                                     study.model_path).aeroelastic().base_structure
         assert typed == from_file
         assert typed != problem.build(problem.initial).base_structure
+
+
+def test_an_iteration_cut_short_is_reported_not_silent(monkeypatch):
+    """Newton's polish of the crossing converges in 3-4 steps; allowed one, it stops short:
+    the point says so (``converged`` false), the evaluation lists it, and the speed it gives
+    differs from the converged one by more than the polish's own tolerance."""
+    from tdesign.design import critical
+
+    problem = dsm_problem(points=((4.0, 6.0),))
+    converged = problem.evaluate(problem.initial)
+    assert converged.unconverged == ()
+    monkeypatch.setattr(critical, "POLISH_STEPS", 1)
+    cut = dsm_problem(points=((4.0, 6.0),)).evaluate(problem.initial)
+    assert cut.unconverged == (0,)
+    assert abs(cut.speeds[0] - converged.speeds[0]) > 1e-13 * converged.speeds[0]
+    again = type(cut).from_dict(cut.to_dict())            # through the evaluation log
+    assert again.unconverged == (0,)

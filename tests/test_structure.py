@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import scipy.optimize as optimize
 
+from derivatives import central
 from tdesign.errors import StructureError
 from tdesign.structure.assembly import assemble
 from tdesign.structure.model import (Attachment, BalanceMass, Hinge, Joint, RectangleSpar,
@@ -190,9 +191,8 @@ def _with_unit(model, name, **changes):
 
 
 def _central(build, value, step):
-    plus, minus = assemble(build(value + step)), assemble(build(value - step))
-    return ((plus.stiffness - minus.stiffness) / (2 * step),
-            (plus.mass - minus.mass) / (2 * step))
+    return (central(lambda h: assemble(build(value + h)).stiffness, step),
+            central(lambda h: assemble(build(value + h)).mass, step))
 
 
 def _relative(a, b):

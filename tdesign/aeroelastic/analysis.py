@@ -14,7 +14,7 @@ import numpy as np
 
 from ..aero.flight import SEA_LEVEL_DENSITY, FlightCondition
 from ..aero.linearised import LINEARIZATIONS
-from ..coupling.generalized import linearisation_base
+from ..coupling.generalized import linearisation_base, scaled_forces
 from ..coupling.model import AeroelasticModel
 from ..errors import InputError
 from ..structure.assembly import assemble
@@ -120,7 +120,7 @@ def flutter_analysis(model: AeroelasticModel, condition: FlightCondition,
         cq, cqdot = base.linearise(modes.shapes[:, kept])
 
         def aero_at(speed: float):
-            return rho * speed**2 * cq, rho * speed * cqdot
+            return scaled_forces(cq, cqdot, speed, rho)
 
         result = flutter_search(omega, settings.damping, aero_at, settings.speeds(),
                                 labels, settings.tolerance)
@@ -161,7 +161,7 @@ def flutter_analysis(model: AeroelasticModel, condition: FlightCondition,
                     equilibrium.base, linearization=settings.linearization).linearise(
                     modes.shapes)
         cq_unit, cqdot_unit = coefficients[speed]
-        return rho * speed**2 * cq_unit[block], rho * speed * cqdot_unit[block]
+        return scaled_forces(cq_unit[block], cqdot_unit[block], speed, rho)
 
     result = flutter_search(omega, settings.damping, aero_at, settings.speeds(), labels,
                             settings.tolerance, static_solves=lambda: len(solved))

@@ -33,6 +33,7 @@ LABEL_MISMATCH = 1.0     # residual added when a target gets a mode of another d
 # mismatch is zero: a calibration that stops where two descriptions tie could flip a label
 # under the smallest change of the model.
 LABEL_MARGIN = 0.05
+SCALE_STEPS = 8          # fixed-point steps of the overall scale (``fit_by``): 2-3 suffice
 
 
 def match_modes(modes, targets: list[dict]) -> list[tuple[dict, float | None, str | None, float]]:
@@ -263,10 +264,12 @@ def calibrate(data: dict, source: str, spec: dict, settings: dict,
                              max_nfev=spec["max_evaluations"], diff_step=1e-4)
     evaluations += int(solution.nfev)
     scale = 0.0
+    scale_note = ""
     if overall is not None:
         # deflection ~ 1 / overall scale (the loads do not depend on the structure, and the
         # geometric nonlinearity is mild): a few fixed-point steps
-        for _ in range(8):
+        ratio = None
+        for _ in range(SCALE_STEPS):
             deflection = evaluate(full(solution.x, scale))[3]
             if deflection is None or deflection * static["target_m"] <= 0.0:
                 break
@@ -274,6 +277,9 @@ def calibrate(data: dict, source: str, spec: dict, settings: dict,
             scale = float(np.clip(scale + np.log(ratio), lower[overall], upper[overall]))
             if abs(ratio - 1.0) <= 1e-3:
                 break
+        else:
+            scale_note = (f"; the overall scale did not settle in {SCALE_STEPS} steps "
+                          f"(deflection / target {ratio:.4f})")
     final = full(solution.x, scale)
     residual, values, pairs, deflection, extras = evaluate(final)
     table = [{"symmetry": t["symmetry"], "description": t["description"],
@@ -298,6 +304,6 @@ def calibrate(data: dict, source: str, spec: dict, settings: dict,
                              100 * (deflection / static["target_m"] - 1)}
     message = (f"worst frequency error {worst:.2f} % after {evaluations} evaluations"
                + (f", {unmatched} targets matched to a mode of another description or none"
-                  if unmatched else ""))
+                  if unmatched else "") + scale_note)
     return {"status": "ok" if unmatched == 0 else "unmatched", "message": message,
             "outputs": outputs}

@@ -203,7 +203,8 @@ def run_sizing(data: dict, source: str, spec: dict, run: dict, settings: dict,
             "optimum_frequency_hz": float(optimum.frequencies_hz[index]),
             "optimum_mode": optimum.modes[index], "required_speed_mps": required,
             "margin_pct": float(100 * optimum.constraints[index]),
-            "active": bool(optimum.constraints[index] <= ACTIVE)})
+            "active": bool(optimum.constraints[index] <= ACTIVE),
+            "converged": index not in optimum.unconverged})
     binding = [table[i] for i in result.binding_points]
     where = ", ".join(f"alpha {r['alpha_deg']:+g} / phi_st {r['phi_st_deg']:+g} deg "
                       f"({r['optimum_speed_mps']:.2f} m/s)" for r in binding)
@@ -214,6 +215,10 @@ def run_sizing(data: dict, source: str, spec: dict, run: dict, settings: dict,
         message = (f"infeasible: no design within the bounds reaches {required:.4g} m/s "
                    f"everywhere; {run['driver']} ends {100 * optimum.violation:.2f} % short "
                    f"at {where}")
+    if optimum.unconverged:
+        message += ("; the critical speed did not meet its tolerance at " + ", ".join(
+            f"alpha {table[i]['alpha_deg']:+g} / phi_st {table[i]['phi_st_deg']:+g} deg"
+            for i in optimum.unconverged))
     breakdown = {"baseline": mass_breakdown(assemble(build(initial).structure)).to_dict(
         orient="records"), "optimum": mass_breakdown(assemble(build(result.values).structure))
         .to_dict(orient="records")}

@@ -72,8 +72,16 @@ class GeneralizedForces:
 
     def at(self, speed: float, density: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(C0, Cq, Cqdot)`` at speed [m/s] and density [kg/m^3]."""
-        pressure = density * speed**2
-        return self.C0 * pressure, self.Cq * pressure, self.Cqdot * density * speed
+        return (density * speed**2 * self.C0, *scaled_forces(self.Cq, self.Cqdot, speed,
+                                                             density))
+
+
+def scaled_forces(cq: np.ndarray, cqdot: np.ndarray | None, speed: float, density: float
+                  ) -> tuple[np.ndarray, np.ndarray | None]:
+    """``(rho U^2 Cq, rho U Cqdot)`` from the unit-speed, unit-density matrices (the geometry
+    fixed, ``G0`` and ``Gphi`` scale with U and ``Gv`` does not: eq. 16): the one place the
+    forces are scaled to a speed and a density (``cqdot`` None: the stiffness alone)."""
+    return density * speed**2 * cq, None if cqdot is None else density * speed * cqdot
 
 
 def _unit_condition(condition: FlightCondition) -> FlightCondition:

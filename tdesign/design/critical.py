@@ -31,7 +31,10 @@ import numpy as np
 import scipy.linalg as linalg
 
 from ..aeroelastic.flutter import flutter_search
+from ..coupling.generalized import scaled_forces
 from .reduced import ReducedStructure, damping_derivative
+
+POLISH_STEPS = 8      # Newton steps on Re s(V) = 0; quadratic from the bracket: 3-4 suffice
 
 
 @dataclass(frozen=True)
@@ -47,6 +50,9 @@ class CriticalPoint:
     eigenvalue : the critical root ``s`` [1/s] at the crossing.
     right, left : (m,) eigenvectors on the basis (``P u = 0``, ``v^T P = 0``).
     speed_max : search limit [m/s].
+    converged, iterations : whether the iteration that found the speed (Newton's polish of the
+        crossing; the matched point on the deformed geometry) met its tolerance, and its
+        steps.
     """
 
     kind: str
@@ -57,12 +63,15 @@ class CriticalPoint:
     right: np.ndarray | None
     left: np.ndarray | None
     speed_max: float
+    converged: bool = True
+    iterations: int = 0
 
 
 def _pencil(reduced: ReducedStructure, cq: np.ndarray, cqdot: np.ndarray, density: float,
             speed: float, s: complex) -> np.ndarray:
-    return (s * s * reduced.mass + s * (reduced.damping - density * speed * cqdot)
-            + reduced.stiffness - density * speed**2 * cq)
+    aero_stiffness, aero_damping = scaled_forces(cq, cqdot, speed, density)
+    return (s * s * reduced.mass + s * (reduced.damping - aero_damping)
+            + reduced.stiffness - aero_stiffness)
 
 
 def _null_vectors(matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -78,8 +87,9 @@ def _flutter_root(reduced: ReducedStructure, cq: np.ndarray, cqdot: np.ndarray,
     inverse_mass = np.linalg.inv(reduced.mass)
     state = np.zeros((2 * m, 2 * m))
     state[:m, m:] = np.eye(m)
-    state[m:, :m] = -inverse_mass @ (reduced.stiffness - density * speed**2 * cq)
-    state[m:, m:] = -inverse_mass @ (reduced.damping - density * speed * cqdot)
+    aero_stiffness, aero_damping = scaled_forces(cq, cqdot, speed, density)
+    state[m:, :m] = -inverse_mass @ (reduced.stiffness - aero_stiffness)
+    state[m:, m:] = -inverse_mass @ (reduced.damping - aero_damping)
     values = np.linalg.eigvals(state)
     return complex(values[np.argmin(np.abs(values - near))])
 
@@ -100,7 +110,7 @@ def critical_speed(reduced: ReducedStructure, cq: np.ndarray, cqdot: np.ndarray,
     cq_modal, cqdot_modal = psi.T @ cq @ psi, psi.T @ cqdot @ psi
 
     def aero_at(speed: float):
-        return density * speed**2 * cq_modal, density * speed * cqdot_modal
+        return scaled_forces(cq_modal, cqdot_modal, speed, density)
 
     labels = labels or [f"mode {i + 1}" for i in range(reduced.size)]
     result = flutter_search(reduced.omega, reduced.zeta, aero_at, speeds, labels, tolerance)
@@ -121,16 +131,18 @@ def critical_speed(reduced: ReducedStructure, cq: np.ndarray, cqdot: np.ndarray,
 def _polish(reduced, cq, cqdot, density, speed, near, mode) -> CriticalPoint:
     """Newton on ``Re s(V) = 0`` from the bracketed crossing."""
     s = _flutter_root(reduced, cq, cqdot, density, speed, near)
-    for _ in range(8):
+    converged = False
+    for iteration in range(1, POLISH_STEPS + 1):
         ds_dv = _root_speed_derivative(reduced, cq, cqdot, density, speed, s)[0]
         step = -s.real / ds_dv.real
         speed += step
         s = _flutter_root(reduced, cq, cqdot, density, speed, s + ds_dv * step)
         if abs(step) <= 1e-13 * speed:
+            converged = True
             break
     _, u, v, _ = _root_speed_derivative(reduced, cq, cqdot, density, speed, s)
     return CriticalPoint("flutter", float(speed), abs(s.imag) / (2.0 * np.pi), mode or "", s,
-                         u, v, np.inf)
+                         u, v, np.inf, converged, iteration)
 
 
 def _divergence(reduced, cq, density) -> CriticalPoint | None:

@@ -27,7 +27,7 @@ import numpy as np
 from ..aero.flight import FlightCondition
 from ..aeroelastic.analysis import FlutterSettings
 from ..aeroelastic.static import displaced_base, static_equilibrium
-from ..coupling.generalized import linearisation_base
+from ..coupling.generalized import linearisation_base, scaled_forces
 from ..coupling.model import AeroelasticModel
 from ..errors import InputError
 from ..structure.assembly import Assembly, assemble
@@ -37,6 +37,8 @@ from .critical import CriticalPoint, critical_speed, polish_crossing, speed_grad
 from .parameters import (DesignParameter, SparDimension, mass_derivative, matrix_derivatives,
                          projected_derivatives)
 from .reduced import ReducedStructure, reduce
+
+MATCH_STEPS = 8       # secant steps of the matched point V = V_crit(equilibrium at V): 2-4 do
 
 
 @dataclass(frozen=True)
@@ -94,7 +96,8 @@ class DesignEvaluation:
     speeds : (p,) critical speed per envelope point [m/s]; speed_gradients (p, n);
     kinds, frequencies_hz, modes : per point, what goes unstable;
     constraints : (p,) ``V / V_req - 1``; constraint_jacobian : (p, n);
-    static_solves : static equilibria solved for this design (deformed geometry).
+    static_solves : static equilibria solved for this design (deformed geometry);
+    unconverged : the points whose critical speed did not meet its tolerance (reported).
     """
 
     values: np.ndarray
@@ -107,6 +110,7 @@ class DesignEvaluation:
     modes: tuple[str, ...]
     required_speed: float
     static_solves: int = 0
+    unconverged: tuple[int, ...] = ()
 
     @property
     def constraints(self) -> np.ndarray:
@@ -125,7 +129,8 @@ class DesignEvaluation:
                 "mass_gradient": self.mass_gradient.tolist(), "speeds": self.speeds.tolist(),
                 "speed_gradients": self.speed_gradients.tolist(), "kinds": list(self.kinds),
                 "frequencies_hz": list(self.frequencies_hz), "modes": list(self.modes),
-                "required_speed": self.required_speed, "static_solves": self.static_solves}
+                "required_speed": self.required_speed, "static_solves": self.static_solves,
+                "unconverged": list(self.unconverged)}
 
     @classmethod
     def from_dict(cls, data: dict) -> "DesignEvaluation":
@@ -136,7 +141,8 @@ class DesignEvaluation:
                        len(data["speeds"]), len(data["values"])),
                    kinds=tuple(data["kinds"]), frequencies_hz=tuple(data["frequencies_hz"]),
                    modes=tuple(data["modes"]), required_speed=data["required_speed"],
-                   static_solves=data.get("static_solves", 0))
+                   static_solves=data.get("static_solves", 0),
+                   unconverged=tuple(data.get("unconverged", ())))
 
 
 @dataclass
@@ -257,7 +263,7 @@ class SizingProblem:
                                   for p in self.parameters])
         speeds = np.zeros(len(self.points))
         gradients = np.zeros((len(self.points), self.size))
-        kinds, frequencies, modes = [], [], []
+        kinds, frequencies, modes, unconverged = [], [], [], []
         solves = 0
         settings = self.settings
         for phi_st, basis in bases.items():
@@ -284,6 +290,8 @@ class SizingProblem:
                 if settings.deformed and critical.kind == "flutter":
                     gradients[index] = self._with_deformation(
                         gradients[index], critical, reduced, cq, equilibrium, derivatives)
+                if not critical.converged:
+                    unconverged.append(index)
                 kinds.append((index, critical.kind))
                 frequencies.append((index, critical.frequency_hz))
                 modes.append((index, critical.mode))
@@ -292,7 +300,8 @@ class SizingProblem:
             speed_gradients=gradients, kinds=tuple(v for _, v in sorted(kinds)),
             frequencies_hz=tuple(v for _, v in sorted(frequencies)),
             modes=tuple(v for _, v in sorted(modes)),
-            required_speed=settings.required_speed, static_solves=solves)
+            required_speed=settings.required_speed, static_solves=solves,
+            unconverged=tuple(sorted(unconverged)))
         self._count[0] += 1
         self.cache[key] = evaluation.to_dict() if not isinstance(self.cache, dict) \
             else evaluation
@@ -331,7 +340,8 @@ class SizingProblem:
         speed = critical.speed
         amplitudes = None
         state = None
-        for _ in range(8):
+        matched = False
+        for step in range(1, MATCH_STEPS + 1):
             equilibrium = static_equilibrium(model, self._condition(point, speed), modes,
                                              "full", initial_amplitudes=amplitudes)
             solves += 1
@@ -351,6 +361,7 @@ class SizingProblem:
             guesses.append((speed, critical.speed - speed))
             if abs(critical.speed - speed) <= settings.tolerance * speed or \
                     critical.kind == "none":
+                matched = True
                 break
             if len(guesses) >= 2 and guesses[-1][1] != guesses[-2][1]:
                 (u0, r0), (u1, r1) = guesses[-2], guesses[-1]
@@ -358,6 +369,7 @@ class SizingProblem:
             else:
                 speed = critical.speed
             speed = float(np.clip(speed, settings.speeds()[0], settings.speeds()[-1]))
+        critical = replace(critical, converged=critical.converged and matched, iterations=step)
         return critical, cq, cqdot, solves, state
 
     def _with_deformation(self, frozen: np.ndarray, critical: CriticalPoint,
@@ -376,7 +388,7 @@ class SizingProblem:
             return frozen
         model, assembly, basis, point, reference, fixed, speed = state
         density = self.settings.density
-        tangent = reduced.stiffness - density * speed**2 * cq
+        tangent = reduced.stiffness - scaled_forces(cq, None, speed, density)[0]
         directions = [-np.linalg.solve(tangent, d_stiffness @ fixed)
                       for d_stiffness, _ in derivatives]
         by_speed = np.linalg.solve(tangent, 2.0 / speed * (reduced.stiffness @ fixed))
