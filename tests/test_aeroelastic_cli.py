@@ -67,7 +67,7 @@ def test_static_json(tmp_path, capsys):
 
 @pytest.mark.parametrize("argv, text", [
     (["static", DSM], "--speed"),
-    (["flutter", DSM, "--speed-max", "abc"], "finite number"),
+    (["flutter", DSM, "--speed-max", "abc"], "expected a number in (0, inf)"),
     (["flutter", DSM, "--linearization", "nonlinear"], "invalid choice"),
     (["flutter", DSM, "--deflection", "aileron=2"], "no control surface named aileron"),
     (["flutter", DSM, "--damping", "1.5"], "damping"),

@@ -116,7 +116,7 @@ def test_missing_model_file_and_bad_options(tmp_path, capsys):
     assert main(["aero", str(WING), "--deflection", "aileron=3"]) == 2
     assert "no control surface named aileron" in capsys.readouterr().err
     assert main(["aero", str(WING), "--alpha-deg", "95"]) == 2
-    assert "alpha_deg" in capsys.readouterr().err
+    assert "--alpha-deg" in capsys.readouterr().err
     assert main(["aero", str(WING), "--speed", "-3"]) == 2
     assert "speed" in capsys.readouterr().err
 

@@ -41,13 +41,17 @@ class FlightCondition:
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value)
                     and abs(value) < 0.5 * math.pi):
-                raise InputError(f"must be a finite angle within (-90, 90) deg (got {value} "
-                                 "rad)", field=f"{name}_deg")
+                shown = (f"{math.degrees(value):g} deg" if isinstance(value, (int, float))
+                         and math.isfinite(value) else repr(value))
+                raise InputError(f"must be a finite angle within (-90, 90) deg (got {shown})",
+                                 field=f"{name}_deg")
         for name, angle in self.deflections.items():
             if not (isinstance(angle, (int, float)) and math.isfinite(angle)
                     and abs(angle) < 0.5 * math.pi):
-                raise InputError("deflection must be a finite angle within (-90, 90) deg",
-                                 field=f"deflections.{name}")
+                shown = (f"{math.degrees(angle):g} deg" if isinstance(angle, (int, float))
+                         and math.isfinite(angle) else repr(angle))
+                raise InputError("deflection must be a finite angle within (-90, 90) deg "
+                                 f"(got {shown})", field=f"deflections.{name}")
         object.__setattr__(self, "deflections", dict(self.deflections))
 
     @property

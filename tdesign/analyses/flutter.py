@@ -181,7 +181,8 @@ class Flutter(AnalysisKind):
                      f" deg, {row.geometry}, {row.linearization}")
             page.save(vg_figure(pd.DataFrame(record["outputs"]["vg"]), title,
                                 record["outputs"].get("flutter_speed_mps"),
-                                record["outputs"].get("divergence_speed_mps")),
+                                record["outputs"].get("divergence_speed_mps"),
+                                record["outputs"].get("critical_branch")),
                       f"vg_case_{row.case}", f"V-g / V-f, {title}")
         self.summary_lines(page, flutter)
         convergence.report_critical_case(page)

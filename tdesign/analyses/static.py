@@ -11,6 +11,7 @@ from ..aero.flight import FlightCondition
 from ..aeroelastic.analysis import condition_from_degrees
 from ..aeroelastic.static import StaticResult, static_equilibrium, static_equilibrium_full
 from ..coupling.model import AeroelasticModel
+from ..errors import InputError
 from ..io.schema_types import Number, PositiveNumber, Strict
 from ..io.study_schema import AngleDeg, LoadedStudy
 from ..report.plots import static_figure
@@ -38,6 +39,9 @@ def analyse(model: AeroelasticModel, condition: FlightCondition, method: StaticM
     """The equilibrium of ``model`` (its setting applied) at ``condition``: on all FE DOFs
     (``full``) or on ``n_modes`` modes (``modal``; an unrestrained structure is an input
     error)."""
+    if model.structure.root is None:
+        raise InputError("a static solution needs a restrained structure: the model has no "
+                         "`root` (clamped or on springs)", field="structure.root")
     assembly = assemble(model.structure)
     if method == "full":
         return static_equilibrium_full(model, condition, assembly)

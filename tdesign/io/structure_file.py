@@ -156,6 +156,13 @@ def _inertia(values) -> np.ndarray:
 
 
 def _unit(spec: UnitSpec, materials: dict[str, Material], name: str, mirrored: bool) -> Unit:
+    # a mass at a node the spar does not have: named by its own entry, so the error points at
+    # the line that holds it, not at the unit's
+    for group in ("rigid_sections", "balance_masses"):
+        for position, entry in enumerate(getattr(spec, group)):
+            if entry.node > spec.elements:
+                raise InputError(f"node {entry.node} does not exist (nodes 0..{spec.elements})",
+                                 field=f"{group}[{position}].node")
     reflect = REFLECT if mirrored else np.eye(3)
     rigid = tuple(RigidSection(r.node, r.mass_kg, tuple(reflect @ r.cg_offset_m),
                                tuple(map(tuple, reflect @ _inertia(r.inertia_kgm2) @ reflect)))

@@ -39,22 +39,45 @@ def polar_figure(table: pd.DataFrame, title: str = "") -> Figure:
 
 
 def vg_figure(table: pd.DataFrame, title: str = "", flutter_speed: float | None = None,
-              divergence_speed: float | None = None) -> Figure:
-    """V-g and V-f diagrams: damping ratio and frequency of every tracked branch over speed.
+              divergence_speed: float | None = None, critical_branch: int | None = None
+              ) -> Figure:
+    """V-g and V-f diagrams of every tracked branch over speed.
+
+    Damping is drawn in the NASTRAN convention, ``g = 2 Re(s) / |s|`` (twice the damping
+    ratio with its sign turned: **positive is unstable**), so a flutter engineer reads it as
+    a SOL 145 plot.  The critical branch is drawn thick and labelled; up to 20 branches get
+    distinct colours, more repeat them with other line styles.  The frequency axis is zoomed
+    to the critical branch and those that come near instability (``g > -0.05`` above half the
+    flutter speed).
 
     Parameters
     ----------
     table : tidy table with ``speed_mps``, ``branch``, ``mode`` (zero-speed description),
-        ``damping_ratio`` and ``frequency_hz`` (as made by the flutter solver).
+        ``damping_ratio`` (``-Re(s)/|s|``) and ``frequency_hz`` (as made by the flutter
+        solver).
     flutter_speed, divergence_speed : marked with vertical lines when given [m/s].
+    critical_branch : the branch that goes unstable at ``flutter_speed``.
     """
     figure, (g_axes, f_axes) = plt.subplots(2, 1, figsize=(9, 8), sharex=True,
                                             layout="constrained")
-    for branch, group in table.groupby("branch"):
+    colours = plt.get_cmap("tab20").colors
+    styles = ("-", "--", "-.", ":")
+    relevant = []
+    for position, (branch, group) in enumerate(table.groupby("branch")):
         group = group.sort_values("speed_mps")
-        label = f"{branch + 1}: {group['mode'].iloc[0]}"
-        line, = g_axes.plot(group["speed_mps"], group["damping_ratio"], label=label)
-        f_axes.plot(group["speed_mps"], group["frequency_hz"], color=line.get_color())
+        g = -2.0 * group["damping_ratio"]
+        critical = branch == critical_branch
+        label = f"{branch + 1}: {group['mode'].iloc[0]}" + ("  (critical)" if critical else "")
+        style = {"color": "black" if critical else colours[position % 20],
+                 "linestyle": "-" if critical else styles[(position // 20) % 4],
+                 "linewidth": 2.6 if critical else 1.0, "zorder": 3 if critical else 2}
+        g_axes.plot(group["speed_mps"], g, label=label, **style)
+        f_axes.plot(group["speed_mps"], group["frequency_hz"], **style)
+        # near instability where it matters: above half the flutter speed (every branch
+        # starts at the structural damping, g = -2 zeta)
+        late = group["speed_mps"] >= 0.5 * (flutter_speed or group["speed_mps"].max())
+        if critical or (late.any() and g[late].max() > -0.05):
+            relevant.append(group["frequency_hz"].max())
     g_axes.axhline(0.0, color="black", linewidth=0.8)
     for axes in (g_axes, f_axes):
         for speed, style, name in ((flutter_speed, "--", "flutter"),
@@ -65,8 +88,11 @@ def vg_figure(table: pd.DataFrame, title: str = "", flutter_speed: float | None 
     if flutter_speed is not None:
         g_axes.annotate(f"flutter {flutter_speed:.2f} m/s", (flutter_speed, 0.0),
                         xytext=(5, 10), textcoords="offset points", color="red")
-    g_axes.set(ylabel="damping ratio  -Re(s)/|s|", title="V-g")
-    f_axes.set(xlabel="speed [m/s]", ylabel="frequency [Hz]", title="V-f")
+    if relevant:
+        f_axes.set_ylim(0.0, 1.15 * max(relevant))
+    g_axes.set(ylabel="g = 2 Re(s)/|s|  (positive: unstable)", title="V-g")
+    f_axes.set(xlabel="speed [m/s]", ylabel="frequency [Hz]",
+               title="V-f (zoomed to the branches near instability)")
     g_axes.legend(fontsize=7, ncol=2, loc="lower left")
     if title:
         figure.suptitle(title)

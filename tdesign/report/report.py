@@ -18,6 +18,7 @@ import yaml
 
 from ..analyses import KINDS
 from ..analyses.base import ReportPage
+from ..errors import InputError
 
 _STYLE = ("body{font-family:sans-serif;max-width:1100px;margin:auto} "
           "table{border-collapse:collapse;font-size:12px} "
@@ -25,10 +26,16 @@ _STYLE = ("body{font-family:sans-serif;max-width:1100px;margin:auto} "
 
 
 def _records(out: Path) -> dict[str, dict]:
+    """The store's case records by key; a file that is not one (truncated, stray, foreign)
+    is passed over, as the store does."""
     records = {}
     for path in (out / "cases").glob("*.json"):
-        record = json.loads(path.read_text())
-        records[record["key"]] = record
+        try:
+            record = json.loads(path.read_text())
+        except (OSError, ValueError):
+            continue
+        if isinstance(record, dict) and isinstance(record.get("key"), str):
+            records[record["key"]] = record
     return records
 
 
@@ -48,9 +55,20 @@ def write_report(out_dir: str | Path, formats: tuple[str, ...] = ("html", "markd
                  ) -> list[Path]:
     """Write ``report.html`` / ``report.md`` and their figures into the output folder."""
     out = Path(out_dir)
-    manifest = json.loads((out / "manifest.json").read_text())
-    study = yaml.safe_load((out / "study.yaml").read_text())
-    table = pd.read_csv(out / "results.csv")
+    try:
+        manifest = json.loads((out / "manifest.json").read_text())
+        study = yaml.safe_load((out / "study.yaml").read_text())
+        table = pd.read_csv(out / "results.csv")
+    except (OSError, ValueError, yaml.YAMLError, pd.errors.ParserError) as error:
+        raise InputError(f"not a readable study output folder: {error}",
+                         file=str(out)) from None
+    missing = {"case", "kind", "status", "message"} - set(table.columns)
+    if missing:
+        raise InputError("not a readable study output folder: results.csv lacks "
+                         + ", ".join(sorted(missing)), file=str(out))
+    if not isinstance(manifest, dict) or not isinstance(study, dict):
+        raise InputError("not a readable study output folder: manifest.json or study.yaml "
+                         "is malformed", file=str(out))
     kind = study.get("analysis", {}).get("kind")
     figures_dir = out / "figures"
     figures_dir.mkdir(exist_ok=True)

@@ -122,7 +122,8 @@ class ResultsStore:
                 record = json.loads(path.read_text())
             except (OSError, json.JSONDecodeError):
                 continue
-            records[record["key"]] = record
+            if isinstance(record, dict) and isinstance(record.get("key"), str):
+                records[record["key"]] = record    # a stray JSON file is not a case
         return records
 
     def record(self, record: dict) -> None:
@@ -138,6 +139,15 @@ def _plain(value):
         return str(value)
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+_UMASK = _umask()
+
+
 def _atomic_write(path: Path, text: str) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
@@ -146,6 +156,9 @@ def _atomic_write(path: Path, text: str) -> None:
             stream.write(text)
             stream.flush()
             os.fsync(stream.fileno())
+        # mkstemp makes the file private (0600); a case record is read like the tables beside
+        # it, so it gets the permissions any file written here gets (0666 less the umask)
+        os.chmod(temporary, 0o666 & ~_UMASK)
         os.replace(temporary, path)
     except BaseException:
         if os.path.exists(temporary):

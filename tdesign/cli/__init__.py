@@ -15,77 +15,27 @@ from pathlib import Path
 
 from threadpoolctl import threadpool_limits
 
-from . import __version__
-from .aero.flight import SEA_LEVEL_DENSITY
-from .errors import InputError, TdesignError
+from .. import __version__
+from ..errors import InputError, TdesignError
+from .options import (EXIT_ANALYSIS, EXIT_INPUT, EXIT_OK, Parser, angle, count, deflection,
+                      positive, ranged, refine_option, writable_file, writable_folder)
 
-EXIT_OK, EXIT_INPUT, EXIT_ANALYSIS = 0, 2, 3
 LINEARIZATION_CHOICES = ("full", "classical", "corrected", "exact")
 
 
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # one line, exit code 2, no usage dump
-        self.exit(EXIT_INPUT, f"{self.prog}: error: {message} (see `{self.prog} --help`)\n")
-
-
-def _deflection(text: str) -> tuple[str, float]:
-    name, sep, value = text.partition("=")
-    try:
-        angle = float(value)
-    except ValueError:
-        angle = math.nan
-    if not sep or not name or not math.isfinite(angle):
-        raise argparse.ArgumentTypeError(f"expected NAME=DEGREES, got {text!r}")
-    return name, angle
-
-
-def _count(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        value = 0
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}")
-    return value
-
-
-def _refinement(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    if not (math.isfinite(value) and 0.0 < value <= 8.0):
-        raise argparse.ArgumentTypeError(f"expected a factor in (0, 8], got {text!r}")
-    return value
-
-
-def _refine_option(command) -> None:
-    command.add_argument("--refine", type=_refinement, default=1.0, metavar="F",
-                         help="every panel count of the model times F (default 1)")
-
-
-def _finite(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
-    return value
-
-
 def _cmd_aero(args: argparse.Namespace) -> int:
-    from .aero.analysis import strip_loads  # lazy: start-up
-    from .aeroelastic.analysis import condition_from_degrees  # lazy: start-up
-    from .analyses.aero import analyse  # lazy: start-up
-    from .io.model_file import load_model  # lazy: start-up
+    from ..aero.analysis import strip_loads  # lazy: start-up
+    from ..aeroelastic.analysis import condition_from_degrees  # lazy: start-up
+    from ..analyses.aero import analyse  # lazy: start-up
+    from ..io.model_file import load_model  # lazy: start-up
 
+    strips = writable_file(args.strips, "--strips")
     model = load_model(args.model, args.refine)
     condition = condition_from_degrees(args.alpha_deg, args.beta_deg, dict(args.deflection),
                                        args.speed, args.density)
     state, loads = analyse(model, condition)
-    if args.strips:
-        strip_loads(state).to_csv(args.strips, index=False)
+    if strips:
+        strip_loads(state).to_csv(strips, index=False)
     result = loads.to_dict()
     if args.json:
         print(json.dumps(result, indent=2))
@@ -104,8 +54,8 @@ def _cmd_aero(args: argparse.Namespace) -> int:
 
 
 def _cmd_modes(args: argparse.Namespace) -> int:
-    from .analyses.modes import analyse  # lazy: start-up
-    from .io.model_file import load_model  # lazy: start-up
+    from ..analyses.modes import analyse  # lazy: start-up
+    from ..io.model_file import load_model  # lazy: start-up
 
     model = load_model(args.model)
     try:
@@ -146,11 +96,11 @@ def _matrix_text(name: str, matrix, labels) -> list[str]:
 
 
 def _cmd_gaf(args: argparse.Namespace) -> int:
-    from .aero.flight import FlightCondition  # lazy: start-up
-    from .coupling.generalized import GeneralizedForces, linearisation_base  # lazy: start-up
-    from .structure.assembly import assemble  # lazy: start-up
-    from .structure.modes import modal_analysis  # lazy: start-up
-    from .io.model_file import load_model  # lazy: start-up
+    from ..aero.flight import FlightCondition  # lazy: start-up
+    from ..coupling.generalized import GeneralizedForces, linearisation_base  # lazy: start-up
+    from ..structure.assembly import assemble  # lazy: start-up
+    from ..structure.modes import modal_analysis  # lazy: start-up
+    from ..io.model_file import load_model  # lazy: start-up
 
     loaded = load_model(args.model, args.refine)
     model = loaded.aeroelastic().with_setting(math.radians(args.phi_st_deg))
@@ -190,20 +140,25 @@ def _cmd_gaf(args: argparse.Namespace) -> int:
 
 
 def _aeroelastic_inputs(args: argparse.Namespace):
-    from .aeroelastic.analysis import condition_from_degrees  # lazy: start-up
-    from .io.model_file import load_model  # lazy: start-up
+    from ..aero.analysis import check_geometry_clearance  # lazy: start-up
+    from ..aeroelastic.analysis import condition_from_degrees  # lazy: start-up
+    from ..io.model_file import load_model  # lazy: start-up
 
     loaded = load_model(args.model, args.refine)
     condition = condition_from_degrees(args.alpha_deg, args.beta_deg, dict(args.deflection),
                                        getattr(args, "speed", 1.0), args.density)
-    return loaded, loaded.aeroelastic(), condition
+    model = loaded.aeroelastic()
+    # the lattice at the asked setting must be clear of itself before anything is written
+    check_geometry_clearance(model.with_setting(math.radians(args.phi_st_deg)).geometry)
+    return loaded, model, condition
 
 
 def _cmd_flutter(args: argparse.Namespace) -> int:
-    from .aeroelastic.analysis import FlutterSettings  # lazy: start-up
-    from .analyses.flutter import analyse  # lazy: start-up
+    from ..aeroelastic.analysis import FlutterSettings  # lazy: start-up
+    from ..analyses.flutter import analyse  # lazy: start-up
 
     loaded, model, condition = _aeroelastic_inputs(args)
+    out = writable_folder(args.out)      # after the inputs are checked, before the analysis
     settings = FlutterSettings(speed_max=args.speed_max, n_speeds=args.speeds,
                                n_modes=args.modes, damping=args.damping, density=args.density,
                                linearization=args.linearization, deformed=args.deformed,
@@ -212,17 +167,16 @@ def _cmd_flutter(args: argparse.Namespace) -> int:
     output = result.to_dict()
     output.update({"alpha_deg": args.alpha_deg, "beta_deg": args.beta_deg,
                    "phi_st_deg": args.phi_st_deg, "vg_table": None, "vg_plot": None})
-    if args.out:
-        from .report.plots import vg_figure  # lazy: start-up
+    if out:
+        from ..report.plots import vg_figure  # lazy: start-up
 
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
         table_path, plot_path = out / "vg.csv", out / "vg.png"
         result.table.to_csv(table_path, index=False)
-        vg_figure(result.table, f"{loaded.spec.name}: alpha {args.alpha_deg:g} deg, phi_st "
-                  f"{args.phi_st_deg:g} deg, {args.linearization}"
-                  f"{', deformed' if args.deformed else ''}", result.flutter_speed,
-                  result.divergence_speed).savefig(plot_path, dpi=110)
+        title = (f"{loaded.spec.name}: alpha {args.alpha_deg:g} deg, phi_st "
+                 f"{args.phi_st_deg:g} deg, {args.linearization}"
+                 f"{', deformed' if args.deformed else ''}")
+        vg_figure(result.table, title, result.flutter_speed, result.divergence_speed,
+                  result.critical_branch).savefig(plot_path, dpi=110)
         output.update({"vg_table": str(table_path), "vg_plot": str(plot_path)})
     if args.json:
         print(json.dumps(output, indent=2))
@@ -248,17 +202,16 @@ def _cmd_flutter(args: argparse.Namespace) -> int:
 
 
 def _cmd_static(args: argparse.Namespace) -> int:
-    from .analyses.static import analyse  # lazy: start-up
+    from ..analyses.static import analyse  # lazy: start-up
 
     loaded, model, condition = _aeroelastic_inputs(args)
+    out = writable_folder(args.out)      # after the inputs are checked, before the analysis
     result = analyse(model.with_setting(math.radians(args.phi_st_deg)), condition,
                      args.method, args.modes)
     output = result.to_dict()
     output["phi_st_deg"] = args.phi_st_deg
     output["section_rotations"] = None
-    if args.out:
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
+    if out:
         path = out / "section_rotations.csv"
         result.section_rotations().to_csv(path, index=False)
         output["section_rotations"] = str(path)
@@ -279,7 +232,7 @@ def _cmd_static(args: argparse.Namespace) -> int:
 
 
 def _cmd_validate(args: argparse.Namespace) -> int:
-    from .study.study_file import load_study  # lazy: start-up
+    from ..study.study_file import load_study  # lazy: start-up
 
     study = load_study(args.study)
     print(f"{args.study}: valid ({study.spec.analysis.kind} study of model "
@@ -288,13 +241,13 @@ def _cmd_validate(args: argparse.Namespace) -> int:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from .analyses import kind  # lazy: start-up
-    from .report.report import write_report  # lazy: start-up
-    from .study.runner import run_study  # lazy: start-up
-    from .study.study_file import load_study  # lazy: start-up
+    from ..analyses import kind  # lazy: start-up
+    from ..report.report import write_report  # lazy: start-up
+    from ..study.runner import run_study  # lazy: start-up
+    from ..study.study_file import load_study  # lazy: start-up
 
     study = load_study(args.study)
-    out = Path(args.out) if args.out else Path("results") / study.spec.name
+    out = writable_folder(args.out or str(Path("results") / study.spec.name))
     print(f"{study.spec.name}: {study.spec.analysis.kind} study of {study.model.spec.name} "
           f"-> {out}", flush=True)
     result = run_study(study, out, workers=args.workers, scheduler=args.scheduler,
@@ -320,7 +273,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 def _cmd_report(args: argparse.Namespace) -> int:
-    from .report.report import write_report  # lazy: start-up
+    from ..report.report import write_report  # lazy: start-up
 
     out = Path(args.out_dir)
     if not (out / "manifest.json").is_file() or not (out / "results.csv").is_file():
@@ -333,59 +286,64 @@ def _cmd_report(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="tdesign", description="T-tail flutter analysis and sizing.")
+    # the study schema's defaults, so a command and a study run the same case alike
+    from ..io.study_schema import SettingsSpec  # lazy: start-up
+
+    settings = SettingsSpec().model_dump()
+    parser = Parser(prog="tdesign", description="T-tail flutter analysis and sizing.")
     parser.add_argument("--version", action="version", version=f"tdesign {__version__}")
-    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
 
     aero = commands.add_parser("aero", help="steady vortex-lattice totals of a model")
     aero.add_argument("model", help="model YAML file")
-    aero.add_argument("--alpha-deg", type=_finite, default=0.0, help="angle of attack (deg)")
-    aero.add_argument("--beta-deg", type=_finite, default=0.0, help="sideslip angle (deg)")
-    aero.add_argument("--speed", type=_finite, default=1.0, help="freestream speed (m/s)")
-    aero.add_argument("--density", type=_finite, default=SEA_LEVEL_DENSITY,
+    aero.add_argument("--alpha-deg", type=angle, default=0.0, help="angle of attack (deg)")
+    aero.add_argument("--beta-deg", type=angle, default=0.0, help="sideslip angle (deg)")
+    aero.add_argument("--speed", type=positive, default=1.0, help="freestream speed (m/s)")
+    aero.add_argument("--density", type=positive, default=settings["density_kgpm3"],
                       help="air density (kg/m^3)")
-    aero.add_argument("--deflection", type=_deflection, action="append", default=[],
+    aero.add_argument("--deflection", type=deflection, action="append", default=[],
                       metavar="NAME=DEG", help="control deflection, repeatable")
     aero.add_argument("--strips", metavar="CSV", help="write the spanwise loads to CSV")
     aero.add_argument("--json", action="store_true", help="print one JSON object")
-    _refine_option(aero)
+    refine_option(aero)
     aero.set_defaults(handler=_cmd_aero)
 
     modes = commands.add_parser("modes", help="natural modes and mass breakdown of a model")
     modes.add_argument("model", help="model YAML file with a structure part")
-    modes.add_argument("--count", type=_count, default=12, help="number of modes (default 12)")
+    modes.add_argument("--count", type=count, default=12, help="number of modes (default 12)")
     modes.add_argument("--json", action="store_true", help="print one JSON object")
     modes.set_defaults(handler=_cmd_modes)
 
     gaf = commands.add_parser("gaf", help="generalized aerodynamic forces C0, Cq, Cqdot")
     gaf.add_argument("model", help="model YAML file with a structure part")
-    gaf.add_argument("--alpha-deg", type=_finite, default=0.0, help="angle of attack (deg)")
-    gaf.add_argument("--beta-deg", type=_finite, default=0.0, help="sideslip angle (deg)")
-    gaf.add_argument("--phi-st-deg", type=_finite, default=0.0, help="stabilizer setting (deg)")
-    gaf.add_argument("--deflection", type=_deflection, action="append", default=[],
+    gaf.add_argument("--alpha-deg", type=angle, default=0.0, help="angle of attack (deg)")
+    gaf.add_argument("--beta-deg", type=angle, default=0.0, help="sideslip angle (deg)")
+    gaf.add_argument("--phi-st-deg", type=angle, default=0.0, help="stabilizer setting (deg)")
+    gaf.add_argument("--deflection", type=deflection, action="append", default=[],
                      metavar="NAME=DEG", help="control deflection, repeatable")
     gaf.add_argument("--linearization", choices=LINEARIZATION_CHOICES, default="full",
                      help="the paper's eq. 12 (full, default), the classical small-angle one, "
                      "eq. 12 corrected for the rotation of the steady induced velocity, or "
                      "the exact derivative of the nonlinear steady forces")
-    gaf.add_argument("--modes", type=_count, default=8, help="number of modes (default 8)")
+    gaf.add_argument("--modes", type=count, default=8, help="number of modes (default 8)")
     gaf.add_argument("--json", action="store_true", help="print one JSON object")
-    _refine_option(gaf)
+    refine_option(gaf)
     gaf.set_defaults(handler=_cmd_gaf)
 
     def aeroelastic_options(command):
         command.add_argument("model", help="model YAML file with a structure part")
-        command.add_argument("--alpha-deg", type=_finite, default=0.0, help="angle of attack")
-        command.add_argument("--beta-deg", type=_finite, default=0.0, help="sideslip angle")
-        command.add_argument("--phi-st-deg", type=_finite, default=0.0,
+        command.add_argument("--alpha-deg", type=angle, default=0.0,
+                             help="angle of attack (deg)")
+        command.add_argument("--beta-deg", type=angle, default=0.0, help="sideslip angle (deg)")
+        command.add_argument("--phi-st-deg", type=angle, default=0.0,
                              help="stabilizer setting angle (deg)")
-        command.add_argument("--deflection", type=_deflection, action="append", default=[],
+        command.add_argument("--deflection", type=deflection, action="append", default=[],
                              metavar="NAME=DEG", help="control deflection, repeatable")
-        command.add_argument("--density", type=_finite, default=SEA_LEVEL_DENSITY,
+        command.add_argument("--density", type=positive, default=settings["density_kgpm3"],
                              help="air density (kg/m^3)")
         command.add_argument("--out", help="folder for tables and figures")
         command.add_argument("--json", action="store_true", help="print one JSON object")
-        _refine_option(command)
+        refine_option(command)
 
     flutter = commands.add_parser("flutter", help="critical flutter speed (eq. 18-19)")
     aeroelastic_options(flutter)
@@ -393,11 +351,15 @@ def build_parser() -> argparse.ArgumentParser:
                          help="linearise about the static equilibrium at every speed")
     flutter.add_argument("--linearization", choices=LINEARIZATION_CHOICES, default="full",
                          help="full (eq. 12, default), classical, corrected or exact")
-    flutter.add_argument("--speed-max", type=_finite, default=60.0, help="m/s (default 60)")
-    flutter.add_argument("--speeds", type=_count, default=60, help="sweep points (60)")
-    flutter.add_argument("--modes", type=_count, default=16, help="modes (default 16)")
-    flutter.add_argument("--damping", type=_finite, default=0.01,
-                         help="structural damping ratio of every mode (default 0.01)")
+    flutter.add_argument("--speed-max", type=positive, default=settings["speed_max_mps"],
+                         help="m/s (default %(default)g)")
+    flutter.add_argument("--speeds", type=count, default=settings["n_speeds"],
+                         help="sweep points (default %(default)d)")
+    flutter.add_argument("--modes", type=count, default=settings["n_modes"],
+                         help="modes (default %(default)d)")
+    flutter.add_argument("--damping", type=ranged(0.0, 1.0, "a damping ratio", False),
+                         default=settings["damping"],
+                         help="structural damping ratio of every mode (default %(default)g)")
     flutter.add_argument("--symmetry", choices=("all", "antisymmetric", "symmetric"),
                          default="all", help="flutter of the modes of one symmetry about 0xy "
                          "only (symmetric conditions; default all)")
@@ -405,10 +367,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     static = commands.add_parser("static", help="static aeroelastic equilibrium (eq. 17)")
     aeroelastic_options(static)
-    static.add_argument("--speed", type=_finite, required=True, help="m/s")
+    static.add_argument("--speed", type=positive, required=True, help="m/s")
     static.add_argument("--method", choices=("modal", "full"), default="modal",
                         help="modal (default) or all FE DOFs")
-    static.add_argument("--modes", type=_count, default=20, help="modes (default 20)")
+    static.add_argument("--modes", type=count, default=settings["n_modes"],
+                        help="modes of the modal solution (default %(default)d)")
     static.set_defaults(handler=_cmd_static)
 
     validate = commands.add_parser("validate", help="check a study file and its model")
@@ -418,7 +381,7 @@ def build_parser() -> argparse.ArgumentParser:
     run = commands.add_parser("run", help="run a study")
     run.add_argument("study", help="study YAML file")
     run.add_argument("--out", help="output folder (default results/<study name>)")
-    run.add_argument("--workers", type=_count, help="local worker processes")
+    run.add_argument("--workers", type=count, help="local worker processes")
     run.add_argument("--scheduler", help="Dask scheduler address (runs on that cluster)")
     run.add_argument("--fresh", action="store_true",
                      help="discard results of a changed study or model in the output folder")
@@ -444,12 +407,26 @@ def main(argv: list[str] | None = None) -> int:
         sys.stdout = open(os.devnull, "w")
         return EXIT_OK
     except InputError as error:
+        # a model check made during the analysis names the model file the command was given
+        if getattr(args, "model", None):
+            error = error.located(file=args.model)
         print(f"tdesign: error: {error}", file=sys.stderr)
         return EXIT_INPUT
     except TdesignError as error:
         print(f"tdesign: analysis failed: {error}", file=sys.stderr)
         return EXIT_ANALYSIS
+    except OSError as error:       # a file or folder the system refused: the user's to fix
+        where = f" {error.filename}" if error.filename else ""
+        print(f"tdesign: error:{where}: {error.strerror or error}", file=sys.stderr)
+        return EXIT_INPUT
+    except MemoryError:
+        print("tdesign: analysis failed: not enough memory for this model (fewer panels: "
+              "a smaller --refine or panel counts)", file=sys.stderr)
+        return EXIT_ANALYSIS
+    except Exception as error:     # a bug: one line, the exit code, the way to the traceback
+        if os.environ.get("TDESIGN_TRACEBACK"):
+            raise
+        print(f"tdesign: internal error: {type(error).__name__}: {error} (set "
+              "TDESIGN_TRACEBACK=1 for the traceback, and please report it)", file=sys.stderr)
+        return EXIT_ANALYSIS
 
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

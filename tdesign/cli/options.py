@@ -1,0 +1,110 @@
+"""Argument types and output checks of the ``tdesign`` command: every value refused in one
+line naming the option and the range it needs (the study schema's ranges), every output path
+checked before an analysis runs."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import tempfile
+from pathlib import Path
+
+from ..errors import InputError
+
+EXIT_OK, EXIT_INPUT, EXIT_ANALYSIS = 0, 2, 3
+
+
+class Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line, exit code 2, no usage dump
+        self.exit(EXIT_INPUT, f"{self.prog}: error: {message} (see `{self.prog} --help`)\n")
+
+
+def deflection(text: str) -> tuple[str, float]:
+    name, sep, value = text.partition("=")
+    try:
+        angle = float(value)
+    except ValueError:
+        angle = math.nan
+    if not sep or not name or not math.isfinite(angle):
+        raise argparse.ArgumentTypeError(f"expected NAME=DEGREES, got {text!r}")
+    return name, angle
+
+
+def count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}")
+    return value
+
+
+def refinement(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and 0.0 < value <= 8.0):
+        raise argparse.ArgumentTypeError(f"expected a factor in (0, 8], got {text!r}")
+    return value
+
+
+def refine_option(command) -> None:
+    command.add_argument("--refine", type=refinement, default=1.0, metavar="F",
+                         help="every panel count of the model times F (default 1)")
+
+
+def ranged(low: float, high: float, what: str, open_low: bool = True):
+    """An argparse type: a finite number in (low, high) (``[low, high)`` if not
+    ``open_low``), refused in one line naming the range -- the study schema's ranges."""
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            value = math.nan
+        above = value > low if open_low else value >= low
+        if not (math.isfinite(value) and above and value < high):
+            bracket = "(" if open_low else "["
+            raise argparse.ArgumentTypeError(f"expected {what} in {bracket}{low:g}, {high:g}), "
+                                             f"got {text!r}")
+        return value
+    return parse
+
+
+angle = ranged(-89.0, 89.0, "an angle (deg)")
+positive = ranged(0.0, math.inf, "a number")
+
+
+def writable_folder(text: str | None, option: str = "--out") -> Path | None:
+    """The output folder ``text``, made and probed before any analysis runs: a path that is a
+    file, or a folder that cannot be made or written, is an input error naming the option."""
+    if text is None:
+        return None
+    path = Path(text)
+    try:
+        if path.exists() and not path.is_dir():
+            raise InputError(f"{option} {text}: is a file, expected a folder")
+        path.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=path):
+            pass
+    except OSError as error:
+        raise InputError(f"{option} {text}: cannot write there "
+                         f"({error.strerror or error})") from None
+    return path
+
+
+def writable_file(text: str | None, option: str) -> Path | None:
+    """An output file ``text`` whose folder exists and can be written (checked before the
+    analysis)."""
+    if text is None:
+        return None
+    path = Path(text)
+    if path.is_dir():
+        raise InputError(f"{option} {text}: is a folder, expected a file name")
+    if not path.parent.is_dir():
+        raise InputError(f"{option} {text}: folder {str(path.parent)!r} does not exist")
+    if not os.access(path.parent, os.W_OK):
+        raise InputError(f"{option} {text}: folder {str(path.parent)!r} is not writable")
+    return path
