@@ -86,3 +86,24 @@ def test_static_divergence_is_reported_not_raised(typical_wing):
     below = static_equilibrium(model, FlightCondition(0.9 * divergence, 1.225,
                                                       math.radians(1.0)), modes)
     assert below.converged and below.iterations <= 10
+
+
+def test_divergence_is_decided_by_the_tangent_never_by_a_stalled_residual(ttail, typical_wing):
+    """With a tolerance the arithmetic cannot reach the residual stalls at round-off: below
+    the divergence speed that is a converged (or an unconverged) equilibrium, never a
+    divergence, and it is the same equilibrium the reachable tolerance gives; above it the
+    tangent has turned and the solve reports divergence whatever the tolerance."""
+    model, assembly, modes = ttail
+    condition = FlightCondition(25.5, 1.225, 0.0)
+    reachable = static_equilibrium(model, condition, modes)
+    for tolerance in (1e-13, 1e-15):
+        stalled = static_equilibrium(model, condition, modes, tolerance=tolerance)
+        assert not stalled.diverged, stalled.message
+        assert np.allclose(stalled.amplitudes, reachable.amplitudes, rtol=1e-5,
+                           atol=1e-8 * np.abs(reachable.amplitudes).max())
+    wing, lift_slope, x_ac, wing_modes = typical_wing
+    divergence = math.sqrt(2 * 800.0 / ((x_ac + 0.175) * 5.0 * lift_slope) / 1.225)
+    above = static_equilibrium(wing, FlightCondition(1.05 * divergence, 1.225,
+                                                     math.radians(1.0)), wing_modes,
+                               tolerance=1e-15)
+    assert above.diverged and "static divergence" in above.message

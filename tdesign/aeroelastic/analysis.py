@@ -16,7 +16,7 @@ from ..aero.flight import SEA_LEVEL_DENSITY, FlightCondition
 from ..aero.linearised import LINEARIZATIONS
 from ..coupling.generalized import linearisation_base, scaled_forces
 from ..coupling.model import AeroelasticModel
-from ..errors import InputError
+from ..errors import InputError, TdesignError
 from ..structure.assembly import assemble
 from ..structure.modes import ModalResult, modal_analysis
 from .flutter import FlutterResult, StaticDivergence, flutter_search
@@ -140,7 +140,7 @@ def flutter_analysis(model: AeroelasticModel, condition: FlightCondition,
         at_speed = replace(condition, speed=speed, density=rho)
         result = static_equilibrium(model, at_speed, modes, "full", initial_amplitudes=start,
                                     initial_cq=start_cq)
-        if result.diverged and start is not None:   # a warm start can mislead: start afresh
+        if not result.converged and start is not None:  # a warm start can mislead: afresh
             result = static_equilibrium(model, at_speed, modes, "full")
         solved[speed] = result
         return result
@@ -149,6 +149,8 @@ def flutter_analysis(model: AeroelasticModel, condition: FlightCondition,
         equilibrium = static_at(speed)
         if equilibrium.diverged:
             raise StaticDivergence(speed, equilibrium.message)
+        if not equilibrium.converged:   # not a divergence: the analysis cannot go on
+            raise TdesignError(equilibrium.message)
         if speed not in coefficients:
             if settings.linearization == "classical":
                 coefficients[speed] = linearisation_base(

@@ -48,7 +48,8 @@ class StaticResult:
     ----------
     condition : speed, density, angles, deflections.
     method : ``modal`` or ``full``.
-    converged, diverged : the outcome (never both); ``message`` says why.
+    converged, diverged : the outcome (never both; neither when no equilibrium was found but
+        the tangent stays stable: not a divergence); ``message`` says why.
     amplitudes : (m,) generalized coordinates at the end.
     displacement : (n_dof,) nodal displacement (translations [m], rotation vectors [rad]).
     history : the iterations.
@@ -146,6 +147,16 @@ def _tip_point(mesh: PanelMesh, surface: str) -> np.ndarray:
     return point
 
 
+STALL_FACTOR = 100.0   # a residual that stalls within this many tolerances is round-off
+
+
+def _stable(stiffness: np.ndarray, cq_unit: np.ndarray, pressure: float) -> bool:
+    """Whether the aeroelastic stiffness ``K - q Cq`` keeps the sign of ``K``'s determinant:
+    a real eigenvalue of ``K^-1 (K - q Cq)`` through zero flips it (static divergence)."""
+    sign, _ = np.linalg.slogdet(np.linalg.solve(stiffness, stiffness - pressure * cq_unit))
+    return bool(sign > 0.0)
+
+
 def divergence_speed(stiffness: np.ndarray, cq_unit: np.ndarray, density: float) -> float | None:
     """Lowest speed [m/s] at which ``K - rho U^2 Cq`` becomes singular, or ``None``.
 
@@ -214,9 +225,7 @@ def _solve(model: AeroelasticModel, condition: FlightCondition, assembly: Assemb
                 coefficients = base.linearise(motions)
             cq_unit = coefficients[0]
             u_divergence = divergence_speed(stiffness, cq_unit, condition.density)
-            sign, _ = np.linalg.slogdet(np.linalg.solve(stiffness, stiffness
-                                                        - pressure * cq_unit))
-            if sign <= 0.0:
+            if not _stable(stiffness, cq_unit, pressure):
                 diverged = True
                 message = ("static divergence: the equilibrium is unstable, K - Cq has become "
                            f"singular below {condition.speed:g} m/s")
@@ -243,9 +252,25 @@ def _solve(model: AeroelasticModel, condition: FlightCondition, assembly: Assemb
             if found:
                 break
         if not found:
-            diverged = True
-            message = ("static divergence: the iteration stalls (no step reduces the residual) "
-                       f"at {condition.speed:g} m/s")
+            # no step reduces the residual: the arithmetic's floor, or no equilibrium; the
+            # tangent decides which (never the stall itself)
+            coefficients = base.linearise(motions)
+            cq_unit = coefficients[0]
+            stable = _stable(stiffness, cq_unit, pressure)
+            u_divergence = divergence_speed(stiffness, cq_unit, condition.density)
+            if stable and norm <= STALL_FACTOR * tolerance * load_scale:
+                converged = True
+                message = (f"converged in {iteration} iterations to the round-off floor "
+                           f"(residual {norm / load_scale:.1e} of the load, which no step "
+                           "reduces)")
+            elif not stable:
+                diverged = True
+                message = ("static divergence: K - Cq has turned singular at "
+                           f"{condition.speed:g} m/s (no equilibrium near the iterate)")
+            else:
+                message = (f"no static equilibrium found at {condition.speed:g} m/s: the "
+                           f"iteration stalls at residual {norm / load_scale:.1e} of the load "
+                           "with a stable tangent")
             break
         history.append(StaticIteration(iteration + 1,
                                        float(np.linalg.norm(trial_residual) / load_scale),
@@ -257,7 +282,14 @@ def _solve(model: AeroelasticModel, condition: FlightCondition, assembly: Assemb
         tangent = tangent + np.outer(-(trial_residual - residual) - tangent @ moved_by,
                                      moved_by) / float(moved_by @ moved_by)
         q, base, residual = trial, trial_base, trial_residual
-    diverged = diverged or not converged
+    if not converged and not diverged and len(history) == max_iterations:
+        # the iterations ran out: again the tangent, not the count, says whether it diverged
+        coefficients = base.linearise(motions)
+        cq_unit = coefficients[0]
+        diverged = not _stable(stiffness, cq_unit, pressure)
+        message = (f"static divergence: K - Cq has turned singular at {condition.speed:g} m/s"
+                   if diverged else f"no static equilibrium found at {condition.speed:g} m/s "
+                   f"in {max_iterations} iterations (stable tangent)")
     if not converged:
         u_divergence = divergence_speed(stiffness, cq_unit, condition.density)
     return StaticResult(condition=condition, method=method, converged=converged,

@@ -72,7 +72,8 @@ class Static(AnalysisKind):
         result = analyse(model, condition, p["method"], settings["n_modes"])
         outputs = result.to_dict()
         outputs["section_rotations"] = result.section_rotations().to_dict(orient="list")
-        return Outcome("ok" if result.converged else "diverged", result.message, outputs)
+        status = "ok" if result.converged else "diverged" if result.diverged else "error"
+        return Outcome(status, result.message, outputs)
 
     def row(self, case: Case, outputs: dict) -> dict:
         row = super().row(case, outputs)

@@ -346,11 +346,14 @@ class SizingProblem:
                                              "full", initial_amplitudes=amplitudes)
             solves += 1
             if not equilibrium.converged:
-                # no equilibrium at this speed: static divergence bounds the critical speed
+                # no equilibrium at this speed: it bounds the critical speed (conservative);
+                # a divergence is a result, an equilibrium not found is flagged unconverged
                 divergence = equilibrium.divergence_speed or speed
                 critical = CriticalPoint("divergence", min(speed, divergence), 0.0,
-                                         "static divergence (deformed)", 0j, None, None,
-                                         critical.speed_max)
+                                         "static divergence (deformed)" if equilibrium.diverged
+                                         else "no static equilibrium (deformed)", 0j, None,
+                                         None, critical.speed_max,
+                                         converged=equilibrium.diverged, iterations=step)
                 return critical, cq, cqdot, solves, None
             amplitudes = equilibrium.amplitudes
             fixed = reduced.vectors @ amplitudes            # on the basis
