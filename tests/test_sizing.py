@@ -224,6 +224,12 @@ def test_sizing_study_writes_tables_report_and_an_optimum_model_that_reevaluates
         assert (out / f"{name}.csv").stat().st_size > 50
     report = (out / "report.md").read_text()
     assert "deformed vs initial geometry" in report and "sizing_boundary.png" in report
+    # per driver: whether it converged and why it stopped, agreeing with its feasibility
+    for row in runs.itertuples():
+        assert isinstance(row.driver_stopped, str) and row.driver_stopped
+        assert (not row.driver_converged) or row.feasible
+        verdict = "converged" if row.driver_converged else "NOT converged"
+        assert f"{row.run} driver {verdict}: {row.driver_stopped}" in report
     for figure in ("sizing_boundary", "sizing_history", "sizing_mass"):
         assert_drawn_figure(out / "figures" / f"{figure}.png")
     # the optimum model file, re-evaluated independently with `tdesign flutter`
@@ -302,7 +308,12 @@ def test_an_interrupted_sizing_run_replays_its_evaluations(tmp_path):
     reference = next(json.loads(p.read_text())
                      for p in (reference_out / "cases").glob("*[0-9a-f].json"))
     outputs, expected = resumed["outputs"], reference["outputs"]
-    assert outputs["evaluations"] <= expected["evaluations"] - kept + 1
+    # the resumed run counts every evaluation, the replayed ones among them
+    assert outputs["evaluations"] == expected["evaluations"]
+    assert outputs["replayed_evaluations"] >= kept - 1
+    assert outputs["computed_evaluations"] <= expected["evaluations"] - kept + 1
+    assert outputs["computed_evaluations"] + outputs["replayed_evaluations"] == \
+        outputs["evaluations"]
     assert outputs["mass_kg"] == pytest.approx(expected["mass_kg"], rel=1e-9)
     assert outputs["designs_evaluated"] == expected["designs_evaluated"]
 

@@ -39,7 +39,8 @@ def sizing_tables(records: list[dict]) -> dict[str, pd.DataFrame]:
                      **{k: outputs.get(k) for k in (
                          "started_from", "feasible", "mass_kg", "baseline_mass_kg", "mass_change_pct",
                          "min_speed_mps", "required_speed_mps", "evaluations",
-                         "designs_evaluated", "basis_updates", "static_solves")},
+                         "designs_evaluated", "basis_updates", "static_solves",
+                         "driver_converged", "driver_stopped", "driver_message")},
                      "message": record["message"]})
         if not outputs:
             continue
@@ -113,6 +114,10 @@ def _sizing_section(out: Path, save) -> tuple[list[str], list[tuple[str, pd.Data
     lines = []
     for row in runs.itertuples():
         lines.append(f"{row.run}: {row.message}")
+        if isinstance(getattr(row, "driver_stopped", None), str):
+            verdict = "converged" if str(row.driver_converged) == "True" else "NOT converged"
+            lines.append(f"{row.run} driver {verdict}: {row.driver_stopped} (last optimiser "
+                         f"message: {row.driver_message})")
     paths = {name: out / f"{name}.csv" for name in ("sizing_designs", "sizing_constraints",
                                                      "sizing_history",
                                                      "sizing_mass_breakdown")}

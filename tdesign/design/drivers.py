@@ -58,6 +58,8 @@ class DriverResult:
     history : one dict per evaluated design (``evaluation``, ``basis``, ``mass_kg``,
     ``violation``, ``values``); basis_updates : how many times the basis was refreshed;
     start : the design it started from, evaluated on its own modes.
+    converged, stopped : whether the driver ended on its own test (feasible inside the move
+    limits, or the mass settled over basis refreshes) and, in words, why it stopped.
     """
 
     driver: str
@@ -68,6 +70,8 @@ class DriverResult:
     history: list = field(default_factory=list)
     basis_updates: int = 0
     start: DesignEvaluation | None = None
+    converged: bool = False
+    stopped: str = ""
 
     @property
     def binding_points(self) -> list[int]:
@@ -391,6 +395,7 @@ def run_driver(problem: SizingProblem, driver: str,
     settled_passes = 0
     message = ""
     updates = 0
+    converged, stopped = False, ""
     for update in range(settings.basis_updates + 1):
         scaled = _Scaled(current, history, update, observer,
                          settings.stall if driver == "slsqp" else None)
@@ -417,11 +422,19 @@ def run_driver(problem: SizingProblem, driver: str,
         # wander along a move limit pass after pass with nothing left to gain
         if own.violation <= FEASIBILITY and (
                 (not at_limit and (settled or update > 0)) or settled_passes >= 2):
+            converged = True
+            stopped = (f"feasible inside the move limits on basis {update + 1}"
+                       if not at_limit and (settled or update > 0) else
+                       f"feasible, the mass settled over two basis refreshes ({update + 1})")
             break
         if own.violation > 0.02:
             move *= 0.5
         previous_mass, start = own.mass, u
     feasible = own.violation <= FEASIBILITY
+    if not converged:
+        stopped = (f"the budget of {settings.basis_updates + 1} bases ran out "
+                   + ("(feasible, still moving)" if feasible else
+                      f"{100 * own.violation:.2f} % short of the requirement"))
     return DriverResult(driver=driver, values=values, evaluation=own, feasible=feasible,
                         message=message, history=history, basis_updates=updates,
-                        start=first)
+                        start=first, converged=converged, stopped=stopped)

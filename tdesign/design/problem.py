@@ -146,6 +146,15 @@ class DesignEvaluation:
 
 
 @dataclass
+class _Tally:
+    """Evaluations of a sizing run: computed here, and the designs replayed from the log."""
+
+    computed: int = 0
+    made: set = field(default_factory=set)
+    replayed: set = field(default_factory=set)
+
+
+@dataclass
 class _Basis:
     """Per stabilizer setting: the Ritz basis, its labels, the aerodynamics per point."""
 
@@ -168,14 +177,15 @@ class SizingProblem:
     names : variable names for reports.
     basis_values : the design whose modes span the basis (default: ``initial``).
     cache : a mapping that keeps evaluations (e.g. backed by the results store).
-    counter : shared count of computed evaluations (re-based copies share it).
+    counter : the shared tally of evaluations (re-based copies share it): computed here, or
+        replayed from the cache of an interrupted run.
     """
 
     def __init__(self, build: Callable[[np.ndarray], AeroelasticModel],
                  parameters: tuple[DesignParameter, ...], lower, upper, initial,
                  points: tuple[EnvelopePoint, ...], settings: SizingSettings,
                  names: tuple[str, ...] | None = None, basis_values=None,
-                 cache: MutableMapping | None = None, counter: list | None = None) -> None:
+                 cache: MutableMapping | None = None, counter: "_Tally | None" = None) -> None:
         self.build = build
         self.parameters = tuple(parameters)
         self.lower = np.asarray(lower, dtype=float)
@@ -188,7 +198,7 @@ class SizingProblem:
                                      dtype=float)
         self.cache = {} if cache is None else cache
         self._bases: dict[float, _Basis] | None = None
-        self._count = counter if counter is not None else [0]
+        self._count = counter if counter is not None else _Tally()
         if not (len(self.lower) == len(self.upper) == len(self.initial)
                 == len(self.parameters)) or np.any(self.lower >= self.upper):
             raise InputError("design variables need lower < upper and one value each",
@@ -206,9 +216,17 @@ class SizingProblem:
 
     @property
     def evaluations(self) -> int:
-        """Designs computed (not taken from the cache) by this problem and its re-based
-        copies."""
-        return self._count[0]
+        """Designs evaluated by this problem and its re-based copies: computed here, or
+        replayed from the log of an interrupted run (a resumed run counts both)."""
+        return self._count.computed + len(self._count.replayed)
+
+    @property
+    def computed_evaluations(self) -> int:
+        return self._count.computed
+
+    @property
+    def replayed_evaluations(self) -> int:
+        return len(self._count.replayed)
 
     # -- basis --------------------------------------------------------------------------
     def _basis(self) -> dict[float, _Basis]:
@@ -252,6 +270,8 @@ class SizingProblem:
         values = np.asarray(values, dtype=float)
         key = self._key(values)
         if key in self.cache:
+            if key not in self._count.made:        # in the log before this run: replayed
+                self._count.replayed.add(key)
             cached = self.cache[key]
             return cached if isinstance(cached, DesignEvaluation) else \
                 DesignEvaluation.from_dict(cached)
@@ -302,7 +322,8 @@ class SizingProblem:
             modes=tuple(v for _, v in sorted(modes)),
             required_speed=settings.required_speed, static_solves=solves,
             unconverged=tuple(sorted(unconverged)))
-        self._count[0] += 1
+        self._count.computed += 1
+        self._count.made.add(key)
         self.cache[key] = evaluation.to_dict() if not isinstance(self.cache, dict) \
             else evaluation
         return evaluation
