@@ -107,6 +107,10 @@ CASES = [
      ["b.yaml"]),
     ("model is a list", lambda d: ["aero", str(_file(d, "l.yaml", "- 1\n- 2\n"))], 2,
      ["l.yaml"]),
+    ("a mesh too large for memory", lambda d: ["aero", str(_file(d, "huge.yaml", (
+        ROOT / "studies" / "models" / "rectangular_wing.yaml").read_text().replace(
+        "chordwise: 8", "chordwise: 100").replace("spanwise: 24", "spanwise: 1000")))], 2,
+     ["huge.yaml", "200000 panels", "GB"]),
     ("rigid section at a missing node", lambda d: ["modes", str(_model(
         d, lambda m: m["structure"]["units"][0]["rigid_sections"][2].update(node=99)))], 2,
      ["rigid_sections[2].node", "model.yaml:"]),

@@ -5,6 +5,7 @@ from __future__ import annotations
 import typing
 from pathlib import Path
 
+import pytest
 from pydantic import BaseModel
 
 from tdesign.io.model_file import ModelSpec
@@ -46,3 +47,19 @@ def test_every_verification_row_names_tests_that_exist():
         for name in named:
             file, function = name.strip().split("::")
             assert f"def {function}(" in (tests / file).read_text(), name
+
+
+def test_the_readme_python_example_gives_the_pinned_flutter_speed(capsys, monkeypatch):
+    """The README's Python block, up to the study run (that half is the study tests'), from
+    the project folder: the calibrated T-tail's antisymmetric flutter on x4 and 32 modes."""
+    import re
+
+    code = re.search(r"\*\*Python\.\*\*.*?```python\n(.*?)```", README, re.S).group(1)
+    flutter_half = code.split("study = run_study")[0]
+    monkeypatch.chdir(Path(__file__).parents[1])
+    namespace: dict = {}
+    exec(compile(flutter_half, "README.md", "exec"), namespace)
+    result = namespace["result"]
+    assert result.flutter_speed == pytest.approx(23.548, rel=1e-3)
+    assert result.flutter_frequency_hz == pytest.approx(1.25, rel=0.02)
+    assert str(result.flutter_speed) in capsys.readouterr().out

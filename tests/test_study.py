@@ -804,3 +804,34 @@ def test_richardson_estimate_recovers_a_known_limit_and_order():
         assert observed == pytest.approx(order, rel=1e-8)
     # oscillating changes: no asymptotic range, no estimate
     assert richardson((1, 2, 3), (10.0, 11.0, 10.5)) == (None, None)
+
+
+def test_progress_counts_work_not_cases_and_is_a_bar_only_on_a_terminal():
+    """Two cases, one nine times the other's work: after the light one the log line says 10 %
+    of the work, not half of the cases; a terminal gets a tqdm bar (with a case's report from
+    inside on its status), a log one line per finished case and no bar."""
+    import io
+
+    from tdesign.study.cases import case_work
+    from tdesign.study.progress import Progress
+
+    log = io.StringIO()
+    progress = Progress(10.0, stream=log, bar=False)
+    progress.done({"index": 0, "status": "ok"}, 1.0)
+    progress.inner("design 3, 11.2 kg")           # nothing in a log
+    assert "[ 10.0 % of the work] case 0 (1 done): ok" in log.getvalue()
+    progress.add(5.0)
+    progress.done({"index": 1, "status": "ok"}, 9.0)
+    assert "[ 66.7 % of the work] case 1 (2 done)" in log.getvalue()
+    assert len(log.getvalue().splitlines()) == 2
+    terminal = io.StringIO()
+    bar = Progress(4.0, stream=terminal, bar=True)
+    bar.inner("slsqp initial: design 3")
+    bar.done({"index": 0, "status": "ok"}, 1.0)
+    bar.close()
+    assert "1/4 work" in terminal.getvalue() and "case 0: ok" in terminal.getvalue()
+    # the weights: a refined lattice and a deformed sweep cost more than a flutter case
+    settings = {"mesh_refinement": 2.0}
+    flutter = {"kind": "flutter", "parameters": {"geometry": "initial"}, "settings": settings}
+    deformed = {**flutter, "parameters": {"geometry": "deformed"}}
+    assert case_work(flutter) == 4.0 and case_work(deformed) == 40.0

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sparse
 
+from ..errors import GeometryError
 from ..geometry.mesh import PanelMesh
 
 SPANWISE, CHORDWISE = 0, 1
@@ -196,6 +197,36 @@ def find_twins(start: np.ndarray, end: np.ndarray, rings: np.ndarray,
     return np.array(pairs, dtype=np.int64).reshape(-1, 2)
 
 
+# Peak memory of a steady solution and its linearisation, in dense N x N float64 matrices:
+# the influence matrix, its LU factors and the induced-velocity blocks of the force step
+# (measured: 0.73 GB at N = 4000 in benchmarks/vlm.py, 5.7 matrices).
+MATRICES_AT_PEAK = 6.0
+
+
+def _available_bytes() -> float | None:
+    try:
+        with open("/proc/meminfo") as stream:
+            for line in stream:
+                if line.startswith("MemAvailable:"):
+                    return float(line.split()[1]) * 1024.0
+    except OSError:
+        pass
+    return None
+
+
+def check_memory(n_panels: int) -> None:
+    """Refuse a lattice whose dense matrices cannot fit in the memory the machine has free,
+    before anything is computed (an input error naming the panel count, not a MemoryError
+    after the analysis has run)."""
+    needed = MATRICES_AT_PEAK * 8.0 * n_panels**2
+    available = _available_bytes()
+    if available is not None and needed > available:
+        raise GeometryError(f"the lattice's {n_panels} panels need about "
+                            f"{needed / 1e9:.1f} GB for its dense matrices, "
+                            f"{available / 1e9:.1f} GB are free: use fewer panels (a smaller "
+                            "--refine or the surfaces' panel counts)")
+
+
 def build_lattice(mesh: PanelMesh, wake_direction: np.ndarray,
                   core_fraction: float = DEFAULT_CORE_FRACTION,
                   twins: np.ndarray | None = None) -> VortexLattice:
@@ -210,6 +241,7 @@ def build_lattice(mesh: PanelMesh, wake_direction: np.ndarray,
     twins : filament twins of the reference lattice, for a lattice rebuilt on deformed
         geometry (default: found here, see :func:`find_twins`).
     """
+    check_memory(mesh.n_panels)
     wake_direction = np.asarray(wake_direction, dtype=float)
     wake_direction = wake_direction / np.linalg.norm(wake_direction)
     control_names = mesh.control_names

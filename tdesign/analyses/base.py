@@ -104,6 +104,12 @@ class CaseInput:
     settings: dict
     checkpoint: str | None = None
     start: Any = None
+    progress: Callable[[str], None] | None = None   # one line from inside (this process)
+
+    def report(self, text: str) -> None:
+        """Tell the study's progress bar how the case is going (a no-op in a worker)."""
+        if self.progress is not None:
+            self.progress(text)
 
     @cached_property
     def model(self) -> LoadedModel:
@@ -122,8 +128,8 @@ class RunContext:
     ``run(cases, after)`` evaluates the cases not finished yet (``after``: {key: key of the
     case it waits for}, a warm start) and records each in the store; ``run_payloads`` does
     the same for payloads a check builds itself (other settings or model data);
-    ``payload(case)`` is the plain data of a case; ``add_work(n)`` tells the progress line
-    that ``n`` more cases will run.
+    ``payload(case)`` is the plain data of a case; ``add_work(cases)`` tells the progress bar
+    that these cases are coming (checks and repairs known only as the study goes).
     """
 
     study: LoadedStudy
@@ -132,7 +138,7 @@ class RunContext:
     run: Callable[..., None]
     run_payloads: Callable[[list[dict]], None]
     payload: Callable[[Case], dict]
-    add_work: Callable[[int], None]
+    add_work: Callable[[list[Case]], None]
 
 
 @dataclass(frozen=True)
@@ -180,6 +186,11 @@ class AnalysisKind:
         """Evaluate one case of this kind (a case's ``kind`` names the kind that evaluates
         it); a numerical outcome is a status, not an exception."""
         raise NotImplementedError
+
+    def work(self, parameters: dict, settings: dict) -> float:
+        """What one case costs, in flutter cases on the model's lattice (for the ETA): the
+        lattice grows as the square of the refinement."""
+        return float(settings.get("mesh_refinement", 1.0)) ** 2
 
     def prepare(self, payload: dict, record: dict) -> dict:
         """Complete a waiting case's payload from the finished record it waited for."""

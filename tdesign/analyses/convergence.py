@@ -78,9 +78,7 @@ def _variant(context: RunContext, case: Case, change: dict, tag: str) -> dict:
 
 def _run(context: RunContext, payloads: list[dict]) -> list[dict]:
     """The records of ``payloads``, running those not in the store yet (all at once)."""
-    pending = [p for p in payloads if p["key"] not in context.finished]
-    context.add_work(len(pending))
-    context.run_payloads(pending)
+    context.run_payloads([p for p in payloads if p["key"] not in context.finished])
     return [context.finished[p["key"]] for p in payloads]
 
 

@@ -147,6 +147,11 @@ class Flutter(AnalysisKind):
     scalar_outputs = ("flutter_speed_mps", "flutter_frequency_hz", "divergence_speed_mps",
                       "critical_mode", "static_solves", "iterations")
 
+    def work(self, parameters: dict, settings: dict) -> float:
+        # a deformed sweep solves a static equilibrium at every speed it visits
+        return super().work(parameters, settings) * (
+            10.0 if parameters.get("geometry") == "deformed" else 1.0)
+
     def cases(self, study: LoadedStudy) -> list[Case]:
         spec = study.spec.analysis
         return [make_case(study, 0, "flutter", flutter_parameters(

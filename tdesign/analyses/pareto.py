@@ -143,7 +143,7 @@ class Pareto(Sizing):
                 break
             by_point.update({(c.parameters["sweep"], c.parameters["point"], round_): c
                              for c in repairs})
-            context.add_work(sum(c.key not in context.finished for c in repairs))
+            context.add_work(repairs)
             cases = cases + repairs
             run(repairs)
         return cases

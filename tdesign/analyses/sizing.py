@@ -79,11 +79,20 @@ class Sizing(AnalysisKind):
                          "start_from": source})
         return [make_case(study, index, "sizing", run) for index, run in enumerate(runs)]
 
+    def work(self, parameters: dict, settings: dict) -> float:
+        # a sizing run evaluates some 50 designs at every envelope point (10 times that
+        # with the static deformation)
+        spec = parameters["sizing"]
+        points = len(spec["alpha_deg"]) * len(spec["phi_st_deg"])
+        deformed = 10.0 if parameters.get("geometry") == "deformed" else 1.0
+        return super().work(parameters, settings) * 50.0 * points * deformed
+
     def evaluate(self, case: CaseInput) -> Outcome:
         """One sizing run (a sizing study's case or a Pareto front point's)."""
         p = case.parameters
         return Outcome(**run_sizing(case.model_data, case.model_path, p["sizing"],
-                                    {**p, "start": case.start}, case.settings, case.log))
+                                    {**p, "start": case.start}, case.settings, case.log,
+                                    case.report))
 
     def prepare(self, payload: dict, record: dict) -> dict:
         return warm_start(payload, record)

@@ -167,7 +167,7 @@ def sizing_problem(data: dict, source: str, spec: dict, settings: dict, deformed
 
 
 def run_sizing(data: dict, source: str, spec: dict, run: dict, settings: dict,
-               log: MutableMapping | None = None) -> dict:
+               log: MutableMapping | None = None, progress=None) -> dict:
     """One sizing run of a sizing analysis ``spec``.
 
     ``run``: ``driver``, ``geometry`` and optionally ``start``, the design (n,) the driver
@@ -181,9 +181,15 @@ def run_sizing(data: dict, source: str, spec: dict, run: dict, settings: dict,
     problem_settings = problem.settings
     baseline = problem.evaluate(initial)         # on the baseline's own modes
     start = None if run.get("start") is None else np.clip(run["start"], lower, upper)
+    def observe(entry: dict) -> None:
+        if progress is not None:
+            progress(f"{run['driver']} {run['geometry']}: design {entry['evaluation']}, "
+                     f"{entry['mass_kg']:.4g} kg, lowest speed {entry['min_speed_mps']:.4g} "
+                     f"m/s ({100 * entry['violation']:.2f} % short)")
+
     result = run_driver(problem, run["driver"], DriverSettings(
         max_iterations=spec["max_iterations"], basis_updates=spec["basis_updates"]),
-        start=start)
+        start=start, observer=observe)
     optimum = result.evaluation
     required = problem_settings.required_speed
     # the design it started from, on this run's geometry and its own modes: for a deformed

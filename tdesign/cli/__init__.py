@@ -285,12 +285,24 @@ def _cmd_report(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+_EXAMPLES = """examples:
+  tdesign aero studies/models/ttail_aero.yaml --alpha-deg 4 --speed 25 --json
+  tdesign modes studies/models/dsm_ttail_calibrated.yaml
+  tdesign flutter studies/models/dsm_ttail.yaml --phi-st-deg 6 --deformed --out results/vg
+  tdesign run studies/dsm_envelope_quick.yaml
+  tdesign report results/dsm_envelope_quick
+
+exit codes: 0 success, 2 bad input (one line naming the file, line and field),
+3 an analysis that could not be carried out"""
+
+
 def build_parser() -> argparse.ArgumentParser:
     # the study schema's defaults, so a command and a study run the same case alike
     from ..io.study_schema import SettingsSpec  # lazy: start-up
 
     settings = SettingsSpec().model_dump()
-    parser = Parser(prog="tdesign", description="T-tail flutter analysis and sizing.")
+    parser = Parser(prog="tdesign", description="T-tail flutter analysis and sizing.",
+                    formatter_class=argparse.RawDescriptionHelpFormatter, epilog=_EXAMPLES)
     parser.add_argument("--version", action="version", version=f"tdesign {__version__}")
     commands = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
 
@@ -345,7 +357,12 @@ def build_parser() -> argparse.ArgumentParser:
         command.add_argument("--json", action="store_true", help="print one JSON object")
         refine_option(command)
 
-    flutter = commands.add_parser("flutter", help="critical flutter speed (eq. 18-19)")
+    flutter = commands.add_parser(
+        "flutter", help="critical flutter speed (eq. 18-19)",
+        formatter_class=argparse.RawDescriptionHelpFormatter, epilog=(
+            "example (the reference T-tail's antisymmetric flutter on its converged lattice):\n"
+            "  tdesign flutter studies/models/dsm_ttail_calibrated.yaml --refine 4 "
+            "--modes 32 \\\n      --symmetry antisymmetric --out results/flutter"))
     aeroelastic_options(flutter)
     flutter.add_argument("--deformed", action="store_true",
                          help="linearise about the static equilibrium at every speed")
@@ -378,7 +395,11 @@ def build_parser() -> argparse.ArgumentParser:
     validate.add_argument("study", help="study YAML file")
     validate.set_defaults(handler=_cmd_validate)
 
-    run = commands.add_parser("run", help="run a study")
+    run = commands.add_parser(
+        "run", help="run a study", formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog="examples:\n  tdesign run studies/dsm_envelope_quick.yaml\n"
+               "  tdesign run studies/dsm_sizing.yaml --workers 2 --out results/sizing\n"
+               "  tdesign run studies/dsm_envelope.yaml --scheduler tcp://10.0.0.5:8786")
     run.add_argument("study", help="study YAML file")
     run.add_argument("--out", help="output folder (default results/<study name>)")
     run.add_argument("--workers", type=count, help="local worker processes")

@@ -124,7 +124,10 @@ class YamlDocument:
         return document
 
     def line_of(self, path: FieldPath) -> int | None:
-        """Line of the deepest existing prefix of ``path``."""
+        """Line of the deepest existing prefix of ``path`` (none for the document as a
+        whole: an error of no field has no line to point at)."""
+        if not path:
+            return None
         for length in range(len(path), -1, -1):
             line = self.lines.get(tuple(path[:length]))
             if line is not None:

@@ -41,11 +41,19 @@ def case_payload(study: LoadedStudy, case: Case, checkpoint_dir: str | None = No
             str(Path(checkpoint_dir) / f"{case.key}.evaluations.jsonl")}
 
 
-def evaluate_case(payload: dict) -> dict:
+def case_work(inputs: dict) -> float:
+    """What a case costs, in units of one flutter case on the model's lattice (``inputs``: a
+    payload, or the ``inputs`` of a finished record)."""
+    return kind(inputs["kind"]).work(inputs["parameters"], inputs["settings"])
+
+
+def evaluate_case(payload: dict, inner=None) -> dict:
     """Evaluate one case; returns a record with ``status``, ``message``, ``outputs``.
 
     BLAS runs single-threaded here, so a case gives bit-identical results in any process
-    (local worker or Dask worker) whatever the machine's thread settings.
+    (local worker or Dask worker) whatever the machine's thread settings.  ``inner``: where
+    the case reports its progress from inside (a callable taking one line; in this process
+    only).
     """
     start = time.perf_counter()
     try:
@@ -57,7 +65,8 @@ def evaluate_case(payload: dict) -> dict:
             outcome = kind(payload["kind"]).evaluate(CaseInput(
                 model_data=data, model_path=payload["model_path"],
                 parameters=payload["parameters"], settings=settings,
-                checkpoint=payload.get("checkpoint"), start=payload.get("start")))
+                checkpoint=payload.get("checkpoint"), start=payload.get("start"),
+                progress=inner))
     except TdesignError as error:
         outcome = Outcome("error", str(error))
     except Exception as error:   # a solver failure is recorded, and the study carries on

@@ -25,6 +25,7 @@ def run_cases(payloads: Iterable[dict], workers: int = 1, scheduler: str | None 
               on_result: Callable[[dict], None] = lambda record: None, *,
               after: dict[str, str] | None = None,
               prepare: Callable[[dict, dict], dict] | None = None,
+              inner: Callable[[str], None] | None = None,
               finished: dict[str, dict] | None = None) -> None:
     """Evaluate every payload and hand each finished record to ``on_result`` as it arrives.
 
@@ -38,6 +39,7 @@ def run_cases(payloads: Iterable[dict], workers: int = 1, scheduler: str | None 
     prepare : ``prepare(payload, record)`` completes a waiting payload from the finished
         record of the case it waited for.
     finished : records finished before this call (by key), for ``after``.
+    inner : where a case running in this process reports from inside (``workers`` 1).
     """
     pending = list(payloads)
     if not pending:
@@ -81,7 +83,7 @@ def run_cases(payloads: Iterable[dict], workers: int = 1, scheduler: str | None 
             if not batch:
                 break
             for payload in batch:
-                finish(evaluate_case(payload))
+                finish(evaluate_case(payload, inner))
     else:
         context = multiprocessing.get_context("spawn")
         with ProcessPoolExecutor(max_workers=workers, mp_context=context,

@@ -8,8 +8,6 @@ they go), and writes its own tables and checks afterwards.
 from __future__ import annotations
 
 import json
-import sys
-import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -21,8 +19,9 @@ from ..analyses import kind as kind_of
 from ..analyses.base import Case, RunContext
 from ..io.study_schema import LoadedStudy
 from ..io.tables import write_table
-from .cases import case_payload
+from .cases import case_payload, case_work
 from .executors import run_cases
+from .progress import Progress
 from .store import ResultsStore
 
 
@@ -51,29 +50,6 @@ def case_row(case: Case, record: dict) -> dict:
     return row
 
 
-class Progress:
-    """One status line per finished case on stderr: count, percentage, elapsed, ETA."""
-
-    def __init__(self, total: int, stream=None) -> None:
-        self.total, self.done, self.start = total, 0, time.perf_counter()
-        self.stream = stream or sys.stderr
-
-    def add(self, count: int) -> None:
-        """``count`` more cases will run (checks and repairs known only as the study goes)."""
-        self.total += count
-
-    def __call__(self, record: dict) -> None:
-        self.done += 1
-        self.total = max(self.total, self.done)
-        elapsed = time.perf_counter() - self.start
-        eta = elapsed / self.done * (self.total - self.done)
-        self.stream.write(f"  [{self.done:>{len(str(self.total))}}/{self.total}] "
-                          f"{100 * self.done / self.total:5.1f} %  elapsed "
-                          f"{elapsed:6.1f} s  eta {eta:6.1f} s  case {record['index']}: "
-                          f"{record['status']}\n")
-        self.stream.flush()
-
-
 def run_study(study: LoadedStudy, output_dir: str | Path, *, workers: int | None = None,
               scheduler: str | None = None, fresh: bool = False,
               progress: Callable[[dict], None] | None = None) -> StudyResult:
@@ -100,28 +76,43 @@ def _run(study: LoadedStudy, out: Path, store: ResultsStore, workers: int | None
     workers = workers if workers is not None else executor.workers
     scheduler = scheduler if scheduler is not None else (
         executor.scheduler if executor.kind == "dask" else None)
-    report = progress or Progress(sum(case.key not in finished for case in cases))
-
-    def on_result(record: dict) -> None:
-        store.record(record)
-        finished[record["key"]] = record
-        report(record)
 
     def payload(case: Case) -> dict:
         return case_payload(study, case, str(store.cases_dir))
 
+    bar = Progress(sum(case_work(payload(case)) for case in cases if case.key not in finished))
+
+    def on_result(record: dict) -> None:
+        store.record(record)
+        finished[record["key"]] = record
+        if progress is not None:
+            progress(record)
+        bar.done(record, case_work(record["inputs"]))
+
     def run(batch: list[Case], after: dict[str, str] | None = None) -> None:
-        run_cases((payload(case) for case in batch if case.key not in finished), workers,
-                  scheduler, on_result, after=after, prepare=analysis.prepare,
-                  finished=finished)
+        pending = [payload(case) for case in batch if case.key not in finished]
+        run_cases(pending, workers, scheduler, on_result, after=after,
+                  prepare=analysis.prepare, finished=finished, inner=bar.inner)
 
     def run_payloads(payloads: list[dict]) -> None:
-        run_cases(payloads, workers, scheduler, on_result, finished=finished)
+        bar.add(sum(case_work(p) for p in payloads if p["key"] not in finished))
+        run_cases(payloads, workers, scheduler, on_result, finished=finished, inner=bar.inner)
+
+    def add_cases(cases_added: list[Case]) -> None:
+        bar.add(sum(case_work(payload(c)) for c in cases_added if c.key not in finished))
 
     context = RunContext(study=study, out=out, finished=finished, run=run,
-                         run_payloads=run_payloads, payload=payload,
-                         add_work=getattr(report, "add", lambda count: None))
-    cases = analysis.run(context, cases)
+                         run_payloads=run_payloads, payload=payload, add_work=add_cases)
+    try:
+        cases = analysis.run(context, cases)
+        return _tables(study, out, analysis, context, cases, computed_before)
+    finally:
+        bar.close()
+
+
+def _tables(study: LoadedStudy, out: Path, analysis, context: RunContext, cases: list[Case],
+            computed_before: set) -> StudyResult:
+    finished = context.finished
     computed = sum(case.key not in computed_before for case in cases)
     table = pd.DataFrame([case_row(case, finished[case.key]) for case in cases])
     files = write_table(out, "results", table, study.spec.outputs.tables)
