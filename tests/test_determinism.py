@@ -51,3 +51,26 @@ def test_a_case_gives_the_same_answer_with_one_or_two_blas_threads_and_in_a_stud
     row = pd.read_csv(tmp_path / "out" / "results.csv").iloc[0]
     assert row.flutter_speed_mps == pytest.approx(one["flutter_speed_mps"], rel=1e-9, abs=0)
     assert row.static_solves == one["static_solves"]
+
+
+def test_an_envelope_gives_bit_identical_tables_in_process_and_in_two_workers_at_two_threads(
+        tmp_path):
+    """The same envelope in this process and by `tdesign run --workers 2` with OpenBLAS
+    allowed two threads: every number of the results table equal to the last bit (the Dask
+    cluster against local processes: ``test_study.py``)."""
+    study = tmp_path / "envelope.yaml"
+    study.write_text(yaml.safe_dump({
+        "name": "bits", "model": str(MODEL),
+        "analysis": {"kind": "envelope", "alpha_deg": [0.0, 4.0], "phi_st_deg": [0.0, 6.0],
+                     "linearization": ["full", "classical"]},
+        "settings": {"n_modes": 8, "n_speeds": 16, "speed_max_mps": 40.0}}))
+    assert main(["run", str(study), "--out", str(tmp_path / "here")]) == 0
+    environment = {**os.environ, "OPENBLAS_NUM_THREADS": "2", "OMP_NUM_THREADS": "2"}
+    run = subprocess.run([sys.executable, "-m", "tdesign.cli", "run", str(study), "--out",
+                          str(tmp_path / "workers"), "--workers", "2"], capture_output=True,
+                         text=True, env=environment, timeout=900)
+    assert run.returncode == 0, run.stderr
+    here = pd.read_csv(tmp_path / "here" / "results.csv").drop(columns=["seconds"])
+    there = pd.read_csv(tmp_path / "workers" / "results.csv").drop(columns=["seconds"])
+    assert here.flutter_speed_mps.notna().all()
+    pd.testing.assert_frame_equal(here, there, check_exact=True)
