@@ -835,3 +835,32 @@ def test_progress_counts_work_not_cases_and_is_a_bar_only_on_a_terminal():
     flutter = {"kind": "flutter", "parameters": {"geometry": "initial"}, "settings": settings}
     deformed = {**flutter, "parameters": {"geometry": "deformed"}}
     assert case_work(flutter) == 4.0 and case_work(deformed) == 40.0
+
+
+def test_local_workers_report_from_inside_their_cases(tmp_path):
+    """A sizing run in a local worker process reports its designs to the parent through a
+    queue (the progress bar's status), as one in the tdesign process does directly."""
+    from tdesign.study.cases import case_payload
+    from tdesign.study.executors import run_cases
+    from tdesign.study.study_file import load_study
+
+    source = ROOT / "studies" / "dsm_sizing.yaml"
+    study_data = yaml.safe_load(source.read_text())
+    study_data["model"] = str(source.parent / study_data["model"])
+    analysis = study_data["analysis"]
+    analysis.update(drivers=["slsqp"], deformed_drivers=[], max_iterations=2,
+                    basis_updates=0, alpha_deg=[4.0], phi_st_deg=[6.0])
+    study_data.pop("outputs", None)
+    study_data["settings"] = {**study_data.get("settings", {}), "n_modes": 6}
+    path = tmp_path / "sizing.yaml"
+    path.write_text(yaml.safe_dump(study_data))
+    study = load_study(path)
+    from tdesign.analyses import kind
+
+    cases = kind("sizing").cases(study)
+    heard, records = [], []
+    run_cases([case_payload(study, c) for c in cases], 2, None, records.append,
+              inner=heard.append)
+    assert len(records) == 1 and records[0]["status"] in ("ok", "infeasible")
+    assert heard and all(text.startswith("case 0: slsqp initial: design ") for text in heard)
+    assert len(heard) == len(records[0]["outputs"]["history"])

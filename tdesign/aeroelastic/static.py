@@ -22,6 +22,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg
 import pandas as pd
 
 from ..aero.flight import FlightCondition
@@ -157,17 +158,29 @@ def _stable(stiffness: np.ndarray, cq_unit: np.ndarray, pressure: float) -> bool
     return bool(sign > 0.0)
 
 
-def divergence_speed(stiffness: np.ndarray, cq_unit: np.ndarray, density: float) -> float | None:
-    """Lowest speed [m/s] at which ``K - rho U^2 Cq`` becomes singular, or ``None``.
+def divergence_mode(stiffness: np.ndarray, cq_unit: np.ndarray, density: float
+                    ) -> tuple[float, np.ndarray, np.ndarray] | None:
+    """The lowest speed [m/s] at which ``K - rho U^2 Cq`` turns singular, with its right and
+    left null vectors (``(K - rho U^2 Cq) u = 0``, ``v^T (...) = 0``); ``None`` if it never does.
 
-    ``K v = rho U^2 Cq v``: ``rho U^2 = 1 / mu`` for the real positive eigenvalues ``mu`` of
-    ``K^-1 Cq``; the largest ``mu`` gives the lowest speed.
+    ``Cq u = mu K u``: ``rho U^2 = 1 / mu`` for the real positive eigenvalues ``mu``; the
+    largest gives the lowest speed.  The one divergence test of the static analysis and of the
+    sizing's critical speeds (whose gradient needs the vectors).
     """
-    mu = np.linalg.eigvals(np.linalg.solve(stiffness, cq_unit))
-    real = mu[(np.abs(mu.imag) <= 1e-9 * np.abs(mu).max(initial=1e-300)) & (mu.real > 0)].real
-    if real.size == 0:
+    mu, left, right = scipy.linalg.eig(cq_unit, stiffness, left=True, right=True)
+    finite = np.isfinite(mu)
+    real = finite & (np.abs(mu.imag) <= 1e-9 * np.abs(mu[finite]).max(initial=1e-300)) & (
+        mu.real > 0)
+    if not np.any(real):
         return None
-    return float(1.0 / np.sqrt(density * real.max()))
+    k = np.flatnonzero(real)[np.argmax(mu.real[real])]
+    return float(1.0 / np.sqrt(density * mu[k].real)), right[:, k].real, left[:, k].real
+
+
+def divergence_speed(stiffness: np.ndarray, cq_unit: np.ndarray, density: float) -> float | None:
+    """The speed of :func:`divergence_mode` [m/s], or ``None``."""
+    mode = divergence_mode(stiffness, cq_unit, density)
+    return None if mode is None else mode[0]
 
 
 def displaced_base(model: AeroelasticModel, condition: FlightCondition, linearization: str,

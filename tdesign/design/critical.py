@@ -28,9 +28,9 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 import numpy as np
-import scipy.linalg as linalg
 
 from ..aeroelastic.flutter import flutter_search
+from ..aeroelastic.static import divergence_mode
 from ..coupling.generalized import scaled_forces
 from .reduced import ReducedStructure, damping_derivative
 
@@ -146,15 +146,11 @@ def _polish(reduced, cq, cqdot, density, speed, near, mode) -> CriticalPoint:
 
 
 def _divergence(reduced, cq, density) -> CriticalPoint | None:
-    mu, left, right = linalg.eig(cq, reduced.stiffness, left=True, right=True)
-    finite = np.isfinite(mu)
-    real = finite & (np.abs(mu.imag) <= 1e-9 * np.abs(mu[finite]).max(initial=1e-300)) & (
-        mu.real > 0)
-    if not np.any(real):
+    mode = divergence_mode(reduced.stiffness, cq, density)
+    if mode is None:
         return None
-    k = np.flatnonzero(real)[np.argmax(mu.real[real])]
-    return CriticalPoint("divergence", float(1.0 / np.sqrt(density * mu[k].real)), 0.0,
-                         "static divergence", 0j, right[:, k].real, left[:, k].real, np.inf)
+    speed, right, left = mode
+    return CriticalPoint("divergence", speed, 0.0, "static divergence", 0j, right, left, np.inf)
 
 
 def speed_gradient(point: CriticalPoint, reduced: ReducedStructure, cq: np.ndarray,

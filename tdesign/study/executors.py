@@ -7,6 +7,7 @@ compiled-kernel thread pool is ever forked), clusters from ``dask.distributed``.
 from __future__ import annotations
 
 import multiprocessing
+import threading
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from typing import Callable, Iterable
 
@@ -14,11 +15,32 @@ from ..errors import InputError
 from .cases import evaluate_case
 
 
-def _quiet_worker() -> None:
+_REPORTS = None     # in a local worker process: the queue its cases report progress into
+
+
+def _quiet_worker(reports=None) -> None:
     # several workers share the cores: one compiled-kernel thread each
     import numba
 
     numba.set_num_threads(1)
+    global _REPORTS
+    _REPORTS = reports
+
+
+def _evaluate_in_worker(payload: dict) -> dict:
+    """A case in a local worker: its reports from inside go to the parent's progress bar."""
+    reports = _REPORTS
+
+    def inner(text: str) -> None:
+        reports.put(f"case {payload['index']}: {text}")
+
+    return evaluate_case(payload, inner if reports is not None else None)
+
+
+def _relay(reports, inner: Callable[[str], None]) -> None:
+    """Hand the workers' reports to ``inner`` until the sentinel ``None`` arrives."""
+    while (text := reports.get()) is not None:
+        inner(text)
 
 
 def run_cases(payloads: Iterable[dict], workers: int = 1, scheduler: str | None = None,
@@ -39,7 +61,8 @@ def run_cases(payloads: Iterable[dict], workers: int = 1, scheduler: str | None 
     prepare : ``prepare(payload, record)`` completes a waiting payload from the finished
         record of the case it waited for.
     finished : records finished before this call (by key), for ``after``.
-    inner : where a case running in this process reports from inside (``workers`` 1).
+    inner : where a case reports from inside: in this process directly, from local workers
+        through a queue (a Dask worker reports only when its case finishes).
     """
     pending = list(payloads)
     if not pending:
@@ -86,13 +109,28 @@ def run_cases(payloads: Iterable[dict], workers: int = 1, scheduler: str | None 
                 finish(evaluate_case(payload, inner))
     else:
         context = multiprocessing.get_context("spawn")
-        with ProcessPoolExecutor(max_workers=workers, mp_context=context,
-                                 initializer=_quiet_worker) as pool:
-            running = {pool.submit(evaluate_case, p) for p in ready()}
-            while running:
-                complete, running = wait(running, return_when=FIRST_COMPLETED)
-                for future in complete:
-                    finish(future.result())
-                running |= {pool.submit(evaluate_case, p) for p in ready()}
+        # a manager's queue: a worker's put returns once the report is delivered, so none
+        # arrives after its case's result
+        manager = context.Manager() if inner is not None else None
+        reports = manager.Queue() if manager is not None else None
+        relay = None if reports is None else threading.Thread(
+            target=_relay, args=(reports, inner), daemon=True)
+        if relay is not None:
+            relay.start()
+        try:
+            with ProcessPoolExecutor(max_workers=workers, mp_context=context,
+                                     initializer=_quiet_worker,
+                                     initargs=(reports,)) as pool:
+                running = {pool.submit(_evaluate_in_worker, p) for p in ready()}
+                while running:
+                    complete, running = wait(running, return_when=FIRST_COMPLETED)
+                    for future in complete:
+                        finish(future.result())
+                    running |= {pool.submit(_evaluate_in_worker, p) for p in ready()}
+        finally:
+            if relay is not None:
+                reports.put(None)
+                relay.join(timeout=5)
+                manager.shutdown()
     if pending:
         raise RuntimeError(f"{len(pending)} cases wait for cases that never ran")
