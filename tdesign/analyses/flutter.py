@@ -174,7 +174,7 @@ class Flutter(AnalysisKind):
         return convergence.check_critical_case(context, cases)
 
     def report(self, page: ReportPage) -> None:
-        flutter = page.table
+        flutter = page.table          # every case of these kinds is a flutter case
         self.figures(page, flutter)
         chosen = flutter.dropna(subset=["flutter_speed_mps"]).nsmallest(
             page.study.get("outputs", {}).get("vg_cases", 3), "flutter_speed_mps")
