@@ -36,6 +36,7 @@ def _command(threads: int) -> dict:
     return json.loads(run.stdout)
 
 
+@pytest.mark.slow
 def test_a_case_gives_the_same_answer_with_one_or_two_blas_threads_and_in_a_study(tmp_path):
     one, two = _command(1), _command(2)
     assert one["flutter_speed_mps"] is not None
@@ -53,6 +54,7 @@ def test_a_case_gives_the_same_answer_with_one_or_two_blas_threads_and_in_a_stud
     assert row.static_solves == one["static_solves"]
 
 
+@pytest.mark.slow
 def test_an_envelope_gives_bit_identical_tables_in_process_and_in_two_workers_at_two_threads(
         tmp_path):
     """The same envelope in this process and by `tdesign run --workers 2` with OpenBLAS
