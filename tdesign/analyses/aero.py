@@ -13,7 +13,6 @@ from ..aeroelastic.analysis import condition_from_degrees
 from ..io.model_file import LoadedModel
 from ..io.schema_types import Number, PositiveNumber, Strict
 from ..io.study_schema import AngleDeg, LoadedStudy
-from ..report.plots import polar_figure
 from .base import AnalysisKind, Case, CaseInput, Outcome, ReportPage, make_case
 
 
@@ -64,6 +63,8 @@ class Aero(AnalysisKind):
         return Outcome("ok", "steady solution", loads.to_dict())
 
     def report(self, page: ReportPage) -> None:
+        from ..report.plots import polar_figure  # lazy: matplotlib only when a report is drawn
+
         page.save(polar_figure(page.table, page.name), "polar",
                   "Lift and induced-drag polar")
 

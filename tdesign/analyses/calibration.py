@@ -15,7 +15,6 @@ from .. import __version__
 from ..io.overrides import OverrideError, apply_overrides, scaled_fields
 from ..io.schema_types import Count, Number, PositiveNumber, Strict
 from ..io.study_schema import AngleDeg, LoadedStudy
-from ..report.plots import calibration_figure
 from .base import (AnalysisKind, Case, CaseInput, CheckContext, Outcome, ReportPage,
                    RunContext, check_model_change, make_case)
 from .calibration_search import calibrate, overall_scale_problem
@@ -159,6 +158,8 @@ def write_calibrated_model(study: LoadedStudy, out: Path, record: dict) -> Path:
 def _calibration_section(out: Path, save
                          ) -> tuple[list[str], list[tuple[str, pd.DataFrame]]]:
     """Figure, summary lines and tables of a calibration study (from its CSV tables)."""
+    from ..report.plots import calibration_figure  # lazy: matplotlib only when a report is drawn
+
     lines: list[str] = []
     tables: list[tuple[str, pd.DataFrame]] = []
     frequencies = pd.read_csv(out / "calibration_frequencies.csv")

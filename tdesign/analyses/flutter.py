@@ -23,7 +23,6 @@ from ..aeroelastic.analysis import (FlutterResult, FlutterSettings, condition_fr
 from ..coupling.model import AeroelasticModel
 from ..io.schema_types import Count, Number, Strict
 from ..io.study_schema import AngleDeg, Geometry, Linearization, LoadedStudy
-from ..report.plots import envelope_figures, sweep_figure, vg_figure
 from . import convergence
 from .base import (AnalysisKind, Case, CaseInput, CheckContext, Outcome, ReportPage,
                    RunContext, check_model_change, make_case)
@@ -174,6 +173,8 @@ class Flutter(AnalysisKind):
         return convergence.check_critical_case(context, cases)
 
     def report(self, page: ReportPage) -> None:
+        from ..report.plots import vg_figure  # lazy: matplotlib only when a report is drawn
+
         flutter = page.table          # every case of these kinds is a flutter case
         self.figures(page, flutter)
         chosen = flutter.dropna(subset=["flutter_speed_mps"]).nsmallest(
@@ -217,6 +218,8 @@ class Envelope(Flutter):
             for index, (geometry, linearization, (alpha, phi)) in enumerate(variants)]
 
     def figures(self, page: ReportPage, flutter: pd.DataFrame) -> None:
+        from ..report.plots import envelope_figures  # lazy: matplotlib only when a report is drawn
+
         for name, (caption, figure) in envelope_figures(flutter).items():
             page.save(figure, name, caption)
 
@@ -264,6 +267,8 @@ class Sweep(Flutter):
             for index, (sample, phi, alpha) in enumerate(runs)]
 
     def figures(self, page: ReportPage, flutter: pd.DataFrame) -> None:
+        from ..report.plots import sweep_figure  # lazy: matplotlib only when a report is drawn
+
         parameters = [p["path"] for p in page.study["analysis"].get("parameters", [])]
         page.save(sweep_figure(flutter, parameters), "sweep", "Design-space sensitivity")
 

@@ -16,7 +16,6 @@ import yaml
 
 from ..design.pareto import best_run, dominated, epsilons, knee, runs_by_point
 from ..io.study_schema import LoadedStudy
-from ..report.plots import pareto_boundary_figure, pareto_front_figure, pareto_trends_figure
 from .base import ReportPage
 from .sizing_tables import write_optimum_model
 
@@ -124,6 +123,9 @@ def pareto_section(page: ReportPage) -> None:
 def _pareto_section(out: Path, save) -> tuple[list[str], list[tuple[str, pd.DataFrame]]]:
     """Front, envelope boundaries and variable trends of a Pareto study, and the table a
     reviewer pastes into a design note."""
+    from ..report.plots import pareto_boundary_figure, pareto_front_figure  # lazy: matplotlib
+    from ..report.plots import pareto_trends_figure  # lazy: matplotlib only to draw
+
     front = pd.read_csv(out / "pareto.csv")
     lines, tables = [], []
     if not len(front):

@@ -19,7 +19,6 @@ from .. import __version__
 from ..io.overrides import apply_overrides
 from ..io.study_schema import LoadedStudy
 from ..io.tables import write_table
-from ..report.plots import mass_breakdown_figure, sizing_boundary_figure, sizing_history_figure
 from .base import ReportPage
 
 
@@ -109,6 +108,9 @@ def sizing_section(page: ReportPage) -> None:
 
 
 def _sizing_section(out: Path, save) -> tuple[list[str], list[tuple[str, pd.DataFrame]]]:
+    from ..report.plots import mass_breakdown_figure, sizing_boundary_figure  # lazy: matplotlib
+    from ..report.plots import sizing_history_figure  # lazy: matplotlib only to draw
+
     runs = pd.read_csv(out / "sizing_runs.csv")
     tables = [("Sizing runs", runs)]
     lines = []

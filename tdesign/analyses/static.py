@@ -14,7 +14,6 @@ from ..coupling.model import AeroelasticModel
 from ..errors import InputError
 from ..io.schema_types import Number, PositiveNumber, Strict
 from ..io.study_schema import AngleDeg, LoadedStudy
-from ..report.plots import static_figure
 from ..structure.assembly import assemble
 from ..structure.modes import modal_analysis
 from .base import AnalysisKind, Case, CaseInput, Outcome, ReportPage, make_case
@@ -82,6 +81,8 @@ class Static(AnalysisKind):
         return row
 
     def report(self, page: ReportPage) -> None:
+        from ..report.plots import static_figure  # lazy: matplotlib only when a report is drawn
+
         page.save(static_figure(page.table, page.records), "static", "Static deformation")
 
 
