@@ -834,7 +834,7 @@ def test_progress_counts_work_not_cases_and_is_a_bar_only_on_a_terminal():
     settings = {"mesh_refinement": 2.0}
     flutter = {"kind": "flutter", "parameters": {"geometry": "initial"}, "settings": settings}
     deformed = {**flutter, "parameters": {"geometry": "deformed"}}
-    assert case_work(flutter) == 4.0 and case_work(deformed) == 40.0
+    assert case_work(flutter) == 4.0 and case_work(deformed) == 200.0
 
 
 def test_local_workers_report_from_inside_their_cases(tmp_path):

@@ -80,12 +80,12 @@ class Sizing(AnalysisKind):
         return [make_case(study, index, "sizing", run) for index, run in enumerate(runs)]
 
     def work(self, parameters: dict, settings: dict) -> float:
-        # a sizing run evaluates some 50 designs at every envelope point (10 times that
-        # with the static deformation)
+        # measured in the main job: a run costs some 17 initial flutter sweeps per envelope
+        # point, eight times that with the static deformation
         spec = parameters["sizing"]
         points = len(spec["alpha_deg"]) * len(spec["phi_st_deg"])
-        deformed = 10.0 if parameters.get("geometry") == "deformed" else 1.0
-        return super().work(parameters, settings) * 50.0 * points * deformed
+        deformed = 8.0 if parameters.get("geometry") == "deformed" else 1.0
+        return super().work(parameters, settings) * 17.0 * points * deformed
 
     def evaluate(self, case: CaseInput) -> Outcome:
         """One sizing run (a sizing study's case or a Pareto front point's)."""
