@@ -28,6 +28,7 @@ from ..io.evaluation_log import EvaluationLog
 from ..io.model_file import LoadedModel, model_from_data
 from ..io.overrides import OverrideError, apply_overrides
 from ..io.study_schema import LoadedStudy
+from ..io.tables import read_table
 
 Status = Literal["ok", "no_flutter", "diverged", "infeasible", "unmatched", "error"]
 
@@ -244,10 +245,7 @@ class ReportPage:
 
     def csv(self, name: str) -> pd.DataFrame | None:
         """``name.csv`` of the output folder, or None if absent or empty."""
-        path = self.out / f"{name}.csv"
-        if not path.exists() or path.stat().st_size <= 1:
-            return None
-        return pd.read_csv(path)
+        return read_table(self.out, name)
 
 
 def check_model_change(context: CheckContext, changes: dict, where: tuple) -> None:

@@ -14,6 +14,7 @@ from ..design.pareto import (FrontPoint, best_run, chain_points, point_spec, rep
                              runs_by_point)
 from ..io.schema_types import Number, PositiveNumber, Strict
 from ..io.study_schema import Geometry, LoadedStudy
+from ..io.tables import read_table
 from . import convergence
 from .base import Case, CheckContext, ReportPage, RunContext, case_key
 from .pareto_tables import pareto_section, write_pareto_outputs
@@ -161,10 +162,9 @@ class Pareto(Sizing):
         return files + convergence.check_optima(context, optima)
 
     def summary(self, out: Path, table: pd.DataFrame) -> dict:
-        path = out / "pareto.csv"
-        if not path.exists() or path.stat().st_size <= 1:
+        front = read_table(out, "pareto")
+        if front is None:
             return {}
-        front = pd.read_csv(path)
         return {"fronts": {
             sweep: {"points": len(rows), "on_front": int(rows.on_front.sum()),
                     "infeasible": int((~rows.feasible).sum()),

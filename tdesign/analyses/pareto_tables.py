@@ -16,6 +16,7 @@ import yaml
 
 from ..design.pareto import best_run, dominated, epsilons, knee, runs_by_point
 from ..io.study_schema import LoadedStudy
+from ..io.tables import read_table
 from .base import ReportPage
 from .sizing_tables import write_optimum_model
 
@@ -153,15 +154,13 @@ def _pareto_section(out: Path, save) -> tuple[list[str], list[tuple[str, pd.Data
         lines.append(text)
     save(pareto_front_figure(front, baselines), "pareto_front",
          "Pareto fronts: minimum mass against each requirement (baseline marked)")
-    constraints_path = out / "pareto_constraints.csv"
-    if constraints_path.exists() and constraints_path.stat().st_size > 1:
-        constraints = pd.read_csv(constraints_path)
+    constraints = read_table(out, "pareto_constraints")
+    if constraints is not None:
         for sweep in dict.fromkeys(constraints.sweep):
             save(pareto_boundary_figure(constraints, sweep), f"pareto_boundary_{sweep}",
                  f"Critical speed over the envelope along the {sweep.replace('_', ' ')} front")
-    designs_path = out / "pareto_designs.csv"
-    if designs_path.exists() and designs_path.stat().st_size > 1:
-        designs = pd.read_csv(designs_path)
+    designs = read_table(out, "pareto_designs")
+    if designs is not None:
         study = yaml.safe_load((out / "study.yaml").read_text())
         bounds = {v.get("name") or v.get("path") or v["paths"][0]: (v["min"], v["max"])
                   for v in study["analysis"]["variables"]}

@@ -18,7 +18,7 @@ import yaml
 from .. import __version__
 from ..io.overrides import apply_overrides
 from ..io.study_schema import LoadedStudy
-from ..io.tables import write_table
+from ..io.tables import read_table, write_table
 from .base import ReportPage
 
 
@@ -120,11 +120,9 @@ def _sizing_section(out: Path, save) -> tuple[list[str], list[tuple[str, pd.Data
             verdict = "converged" if str(row.driver_converged) == "True" else "NOT converged"
             lines.append(f"{row.run} driver {verdict}: {row.driver_stopped} (last optimiser "
                          f"message: {row.driver_message})")
-    paths = {name: out / f"{name}.csv" for name in ("sizing_designs", "sizing_constraints",
-                                                     "sizing_history",
-                                                     "sizing_mass_breakdown")}
-    frames = {name: pd.read_csv(path) for name, path in paths.items()
-              if path.exists() and path.stat().st_size > 1}
+    frames = {name: frame for name in ("sizing_designs", "sizing_constraints",
+                                       "sizing_history", "sizing_mass_breakdown")
+              if (frame := read_table(out, name)) is not None}
     constraints = frames.get("sizing_constraints")
     if constraints is not None and len(constraints):
         save(sizing_boundary_figure(constraints), "sizing_boundary",

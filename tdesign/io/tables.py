@@ -24,6 +24,15 @@ def write_table(out: Path, name: str, frame: pd.DataFrame, formats) -> list[Path
     return paths
 
 
+def read_table(out: Path, name: str) -> pd.DataFrame | None:
+    """``out/name.csv``, or None if it is absent or empty (a kind with nothing to tabulate
+    writes a file of no rows)."""
+    path = out / f"{name}.csv"
+    if not path.exists() or path.stat().st_size <= 1:
+        return None
+    return pd.read_csv(path)
+
+
 def _typed(frame: pd.DataFrame) -> pd.DataFrame:
     mixed = [c for c in frame.columns if frame[c].dtype == object
              and len({type(v) for v in frame[c] if v is not None and v == v}) > 1]

@@ -22,11 +22,6 @@ from ..io.overrides import apply_overrides
 from ..io.study_schema import LoadedStudy
 
 
-def make_cases(study: LoadedStudy) -> list[Case]:
-    """Every case of the study, in a fixed order."""
-    return kind(study.spec.analysis.kind).cases(study)
-
-
 def case_payload(study: LoadedStudy, case: Case, checkpoint_dir: str | None = None) -> dict:
     """Everything a worker needs to evaluate ``case`` (plain, picklable data).
 
