@@ -251,6 +251,36 @@ def test_the_four_drivers_reach_the_same_optimum_that_an_independent_analysis_co
         assert check.flutter_speed == pytest.approx(speed, rel=1e-4)
 
 
+@pytest.mark.slow
+def test_a_driver_started_at_an_optimum_stays_there_at_a_fraction_of_a_cold_start():
+    """IPOPT started at a previous optimum (a pass after the first, a refresh) starts there
+    with least-squares multipliers and a small barrier, and SCP with a small trust region:
+    each re-finds its optimum in a fraction of the designs its cold start from the baseline
+    took (a cold IPOPT start pushes the design into the interior first; measured on the
+    main job's refresh: 75 designs warm 30).  The multipliers make the Lagrangian stationary
+    at SLSQP's optimum."""
+    from tdesign.design.drivers import _multipliers, _Scaled
+
+    for driver in ("ipopt", "scp"):
+        cold_problem = dsm_problem(targets=24.0, variables=VARIABLES[1:])
+        cold = run_driver(cold_problem, driver)
+        warm_problem = dsm_problem(targets=24.0, variables=VARIABLES[1:])
+        warm = run_driver(warm_problem, driver, start=cold.values)
+        assert cold.feasible and warm.feasible
+        assert warm.evaluation.mass == pytest.approx(cold.evaluation.mass, rel=2e-3)
+        assert warm_problem.evaluations <= 0.5 * cold_problem.evaluations, (
+            driver, warm_problem.evaluations, cold_problem.evaluations)
+    problem = dsm_problem(targets=24.0, variables=VARIABLES[1:])
+    optimum = run_driver(problem, "slsqp")
+    scaled = _Scaled(problem.with_basis(optimum.values), [], 0, None)
+    u = scaled.scaled(optimum.values)
+    low, high = np.zeros_like(u), np.ones_like(u)
+    lam_x, lam_g = _multipliers(scaled, u, low, high)
+    assert np.all(lam_g <= 0.0) and lam_g.min() < 0.0    # a binding constraint carries one
+    residual = scaled.gradient(u) + scaled.jacobian(u).T @ lam_g + lam_x
+    assert np.linalg.norm(residual) <= 1e-2 * np.linalg.norm(scaled.gradient(u))
+
+
 # ------------------------------------------------------------------ sizing studies
 
 from tdesign.cli import main  # noqa: E402

@@ -869,7 +869,9 @@ def test_the_costliest_ready_case_starts_first_and_follow_ups_run_with_the_rest(
                                                                                workers):
     """Of the cases ready, the costliest starts first (in this process the order is exact);
     a case that waits for another starts when that one is done; the payloads a finished case
-    asks for (``follow``) run in the same call, once each, before it returns."""
+    asks for (``follow``) run in the same call, once each, before it returns, and ahead of
+    the cases not started yet however cheap they are (d costs less than a and goes first:
+    by cost alone the order would be b, a, c, d)."""
     from tdesign.analyses import kind
     from tdesign.study.cases import case_payload
     from tdesign.study.executors import run_cases
@@ -877,7 +879,7 @@ def test_the_costliest_ready_case_starts_first_and_follow_ups_run_with_the_rest(
 
     study = load_study(write_study(tmp_path, {"kind": "modes", "count": 3}))
     base = case_payload(study, kind("modes").cases(study)[0])
-    cost = {"a": 1.0, "b": 5.0, "c": 10.0, "d": 3.0}
+    cost = {"a": 1.0, "b": 5.0, "c": 10.0, "d": 0.5}
     payloads = {name: {**base, "key": name} for name in cost}
     order = []
     run_cases([payloads[n] for n in "abc"], workers, None, lambda r: order.append(r["key"]),

@@ -35,6 +35,12 @@ DRIVERS = ("slsqp", "trust-constr", "ipopt", "scp")
 FEASIBILITY = 1e-4      # a constraint counts as met at V >= (1 - 1e-4) V_req
 BUFFER = 1e-3           # drivers aim at V >= (1 + 1e-3) V_req: a basis refresh moves V by ~5e-4
 ACTIVE = 2 * BUFFER     # a constraint within this of V_req at the optimum counts as active
+# an SLSQP pass ends once this many designs in a row are feasible with masses within
+# SETTLE_MASS of each other: its line search is then shrinking onto its iterate through
+# the round-off of the critical speeds (the deformed geometry's matched point is converged to
+# 1e-4), which SLSQP itself takes for a failed search and repeats after a reset
+SETTLE = 4
+SETTLE_MASS = 1e-5
 
 
 @dataclass(frozen=True)
@@ -82,13 +88,14 @@ class DriverResult:
 
 
 class _Stalled(Exception):
-    """Raised inside a SciPy driver when its designs stop improving."""
+    """Raised inside a SciPy driver when its designs stop improving (the reason: why)."""
 
 
 class _Scaled:
-    """The problem on scaled variables, recording every evaluation and the lightest feasible
-    design it has seen (``best``: scaled (n,)); with ``stall``, raises :class:`_Stalled` after
-    that many new designs without a lighter feasible one."""
+    """The problem on scaled variables, recording every evaluation and the lightest design it
+    has seen that meets the buffered constraints (``best``: scaled (n,)); with ``stall``, raises :class:`_Stalled` after
+    that many new designs without a lighter feasible one, or after :data:`SETTLE` feasible
+    ones in a row whose masses agree to :data:`SETTLE_MASS`."""
 
     def __init__(self, problem: SizingProblem, history: list, basis: int,
                  observer: Callable[[dict], None] | None, stall: int | None = None) -> None:
@@ -96,6 +103,7 @@ class _Scaled:
         self.span = problem.upper - problem.lower
         self.mass0 = problem.mass(problem.initial)
         self.stall, self.best, self.best_mass, self.since_best = stall, None, np.inf, 0
+        self.settling: list[float] = []     # masses of the feasible designs in a row
 
     def values(self, u) -> np.ndarray:
         return self.problem.lower + np.clip(np.asarray(u, dtype=float), 0.0, 1.0) * self.span
@@ -115,14 +123,24 @@ class _Scaled:
             self.history.append(entry)
             if self.observer:
                 self.observer(entry)
-            if result.violation <= FEASIBILITY and result.mass < self.best_mass * (1 - 1e-6):
+            # feasible as the driver sees it, buffer included: the design a pass that stops
+            # here hands on must not lose its feasibility to the basis refresh (a design
+            # inside the buffer did, and cost the deformed main job a pass)
+            feasible = bool(np.all(result.constraints >= BUFFER - FEASIBILITY))
+            self.settling = self.settling + [result.mass] if feasible else []
+            if feasible and result.mass < self.best_mass * (1 - 1e-6):
                 self.best, self.best_mass, self.since_best = self.scaled(result.values), \
                     result.mass, 0
             else:
                 self.since_best += 1
                 if self.stall is not None and self.best is not None and \
                         self.since_best >= self.stall:
-                    raise _Stalled
+                    raise _Stalled(f"no lighter feasible design in {self.stall} evaluations")
+            recent = self.settling[-SETTLE:]
+            if self.stall is not None and len(recent) == SETTLE and \
+                    max(recent) - min(recent) <= SETTLE_MASS * result.mass:
+                raise _Stalled(f"{SETTLE} feasible designs in a row within "
+                               f"{SETTLE_MASS:g} of each other in mass")
         return result
 
     def objective(self, u) -> float:
@@ -148,9 +166,8 @@ def _scipy(scaled: _Scaled, start: np.ndarray, low: np.ndarray, high: np.ndarray
            method: str, settings: DriverSettings):
     try:
         return _scipy_run(scaled, start, low, high, method, settings)
-    except _Stalled:
-        return np.clip(scaled.best, low, high), (
-            f"stopped: no lighter feasible design in {settings.stall} evaluations")
+    except _Stalled as stalled:
+        return np.clip(scaled.best, low, high), f"stopped: {stalled}"
 
 
 def _scipy_run(scaled: _Scaled, start: np.ndarray, low: np.ndarray, high: np.ndarray,
@@ -180,8 +197,41 @@ def _scipy_run(scaled: _Scaled, start: np.ndarray, low: np.ndarray, high: np.nda
     return np.clip(result.x, low, high), str(result.message)
 
 
+def _multipliers(scaled: _Scaled, u: np.ndarray, low: np.ndarray, high: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """Estimates of the multipliers at ``u`` (scaled (n,)): of the bounds ``low``, ``high``
+    (n,) and of the constraints (p,), in CasADi's sign convention (negative where a lower
+    bound binds), from the stationarity of the Lagrangian over the constraints within 1 % of
+    their requirement and the bounds ``u`` sits on, by nonnegative least squares:
+    ``grad f = J_a^T lam + mu_low - mu_high``, ``lam, mu >= 0``."""
+    from scipy.optimize import nnls
+
+    gradient, jacobian = scaled.gradient(u), scaled.jacobian(u)
+    constraints = scaled.constraints(u)
+    # near-active: an optimum refreshed on its own modes keeps some tenths of a per cent
+    active = np.flatnonzero(constraints <= 5.0 * ACTIVE)
+    at_low = np.flatnonzero(u - low <= 1e-6)
+    at_high = np.flatnonzero(high - u <= 1e-6)
+    n = len(u)
+    columns = [jacobian[active].T, np.eye(n)[:, at_low], -np.eye(n)[:, at_high]]
+    lam_g = np.zeros(len(constraints))
+    lam_x = np.zeros(n)
+    if not (len(active) or len(at_low) or len(at_high)):
+        return lam_x, lam_g         # nothing binds (and SciPy's NNLS fails on no columns)
+    solution, _ = nnls(np.hstack(columns), gradient)
+    lam_g[active] = -solution[:len(active)]
+    lam_x[at_low] = -solution[len(active):len(active) + len(at_low)]
+    lam_x[at_high] = solution[len(active) + len(at_low):]
+    return lam_x, lam_g
+
+
 def _ipopt(scaled: _Scaled, start: np.ndarray, low: np.ndarray, high: np.ndarray,
-           settings: DriverSettings):
+           settings: DriverSettings, warm: bool = False):
+    """IPOPT from ``start``; ``warm``: ``start`` is a previous optimum (a pass after the
+    first, a run started from another run's optimum), so IPOPT starts there with the
+    multipliers of :func:`_multipliers` and a small barrier instead of pushing the design
+    into the interior first (measured on the main job's refresh: 30 designs instead of 75,
+    the same optimum)."""
     import casadi
 
     n = len(start)
@@ -247,8 +297,15 @@ def _ipopt(scaled: _Scaled, start: np.ndarray, low: np.ndarray, high: np.ndarray
         "print_time": False, "ipopt.sb": "yes", "ipopt.tol": 10 * settings.tolerance,
         "ipopt.acceptable_tol": 1e-4, "ipopt.acceptable_iter": 3,
         "ipopt.mu_strategy": "adaptive", "ipopt.constr_viol_tol": 1e-6,
-        "ipopt.max_iter": 3 * settings.max_iterations})
-    solution = solver(x0=start, lbx=low, ubx=high, lbg=0.0, ubg=np.inf)
+        "ipopt.max_iter": 3 * settings.max_iterations, **({} if not warm else {
+            "ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-4,
+            "ipopt.warm_start_bound_push": 1e-6, "ipopt.warm_start_mult_bound_push": 1e-6,
+            "ipopt.warm_start_slack_bound_push": 1e-6})})
+    multipliers = {}
+    if warm:
+        lam_x, lam_g = _multipliers(scaled, start, low, high)
+        multipliers = {"lam_x0": lam_x, "lam_g0": lam_g}
+    solution = solver(x0=start, lbx=low, ubx=high, lbg=0.0, ubg=np.inf, **multipliers)
     return np.clip(np.array(solution["x"]).ravel(), low, high), str(
         solver.stats()["return_status"])
 
@@ -271,7 +328,13 @@ def _damped_bfgs(curvature: np.ndarray, step: np.ndarray, change: np.ndarray) ->
 
 
 def _scp(scaled: _Scaled, start: np.ndarray, low: np.ndarray, high: np.ndarray,
-          settings: DriverSettings):
+          settings: DriverSettings, warm: bool = False, memory: dict | None = None):
+    """SCP from ``start``; ``warm``: ``start`` is a previous optimum, so the trust region
+    starts at a fifth of its cold size (a refresh moves the design by a per cent or so: a
+    cold radius spends its first trials on rejected steps); ``memory``: where the learned
+    curvature is kept from one pass to the next (the basis changes the constraints little,
+    their curvature less).  Measured on the main job: a cold run 107 designs -> 95, a
+    refresh 60 -> 41, the same optimum to 0.006 %."""
     import cvxpy as cp
 
     n = len(start)
@@ -282,7 +345,9 @@ def _scp(scaled: _Scaled, start: np.ndarray, low: np.ndarray, high: np.ndarray,
     # along the active constraints, is learned by damped BFGS on the Lagrangian
     curvature = (vectors * np.clip(values, 0.0, None)) @ vectors.T + 1e-3 * np.eye(n)
     penalty = 100.0
-    radius = 0.25
+    radius = 0.05 if warm else 0.25
+    if memory is not None and "curvature" in memory:
+        curvature = memory["curvature"]
 
     def merit(u) -> float:
         return scaled.objective(u) + penalty * float(np.clip(-scaled.constraints(u), 0.0,
@@ -368,6 +433,8 @@ def _scp(scaled: _Scaled, start: np.ndarray, low: np.ndarray, high: np.ndarray,
         if radius < 1e-6:
             message = "trust region collapsed"
             break
+    if memory is not None:
+        memory["curvature"] = curvature
     return u, message
 
 
@@ -389,6 +456,7 @@ def run_driver(problem: SizingProblem, driver: str,
         raise ValueError(f"unknown driver {driver!r}")
     history: list = []
     span = problem.upper - problem.lower
+    start_given = start is not None
     # the first basis: the modes of the design the driver starts from
     current = problem if start is None else problem.with_basis(np.asarray(start, dtype=float))
     start = ((problem.initial if start is None else np.asarray(start, dtype=float))
@@ -401,6 +469,7 @@ def run_driver(problem: SizingProblem, driver: str,
     updates = 0
     converged, stopped = False, ""
     verified = None       # the lightest pass optimum feasible on its own modes: (values, own)
+    memory: dict = {}
     for update in range(settings.basis_updates + 1):
         scaled = _Scaled(current, history, update, observer,
                          settings.stall if driver == "slsqp" else None)
@@ -410,9 +479,11 @@ def run_driver(problem: SizingProblem, driver: str,
             u, message = _scipy(scaled, start, low, high,
                                 "SLSQP" if driver == "slsqp" else driver, settings)
         elif driver == "ipopt":
-            u, message = _ipopt(scaled, start, low, high, settings)
+            u, message = _ipopt(scaled, start, low, high, settings,
+                                warm=update > 0 or start_given)
         else:
-            u, message = _scp(scaled, start, low, high, settings)
+            u, message = _scp(scaled, start, low, high, settings,
+                              warm=update > 0 or start_given, memory=memory)
         values = scaled.values(u)
         current = current.with_basis(values)
         own = _Scaled(current, history, update + 1, observer).evaluation(u)

@@ -84,15 +84,20 @@ def run_cases(payloads: Iterable[dict], workers: int = 1, scheduler: str | None 
     inner : where a case reports from inside: in this process directly, from local workers
         through a queue (a Dask worker reports only when its case finishes).
     follow : ``follow(record)`` gives the payloads a finished case asks for next (the checks
-        of a sizing optimum), run with the rest instead of after all of them.
-    work : what a payload costs; of the cases ready, the costliest starts first (the longest
-        processing time rule: a long case that becomes ready while short ones wait does not
-        end the run alone), and local workers take a case only when one is free.
+        of a sizing optimum, the refresh they call for), run with the rest instead of after
+        all of them, and ahead of the cases not started yet: they continue work already
+        under way, whose outcome may ask for more (a check waiting behind fresh runs holds
+        up its refresh).
+    work : what a payload costs; of the cases ready (the follow-ups first), the costliest
+        starts first (the longest processing time rule: a long case that becomes ready
+        while short ones wait does not end the run alone), and local workers take a case
+        only when one is free.
     """
     pending = list(payloads)
     if not pending:
         return
     seen = {p["key"] for p in pending}      # every case handed to this call, run or to run
+    followups: set[str] = set()
     after = after or {}
     done = dict(finished or {})
     prepare = prepare or (lambda payload, record: payload)
@@ -113,13 +118,15 @@ def run_cases(payloads: Iterable[dict], workers: int = 1, scheduler: str | None 
         for payload in [] if follow is None else follow(record):
             if payload["key"] not in done and payload["key"] not in seen:
                 seen.add(payload["key"])
+                followups.add(payload["key"])
                 following.append(payload)
         on_result(record)
         pending.extend(following)
 
     def costliest_first(chosen: list[dict]) -> list[dict]:
-        # stable: cases of equal cost keep their order
-        return chosen if work is None else sorted(chosen, key=lambda p: -work(p))
+        # stable: cases of equal rank keep their order
+        return sorted(chosen, key=lambda p: (p["key"] not in followups,
+                                             0.0 if work is None else -work(p)))
 
     if scheduler:
         from distributed import Client, as_completed as dask_completed
@@ -131,9 +138,11 @@ def run_cases(payloads: Iterable[dict], workers: int = 1, scheduler: str | None 
                              field="executor.scheduler") from None
         try:
             def submit(payload: dict):
-                # the cluster schedules; the cost only orders what is waiting
-                return client.submit(evaluate_case, payload, pure=False,
-                                     priority=0 if work is None else work(payload))
+                # the cluster schedules; the cost only orders what is waiting (a
+                # follow-up ahead of every case not started yet)
+                rank = (0.0 if work is None else work(payload)) + (
+                    1e12 if payload["key"] in followups else 0.0)
+                return client.submit(evaluate_case, payload, pure=False, priority=rank)
 
             running = dask_completed([submit(p) for p in ready()])
             for future in running:
