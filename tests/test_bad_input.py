@@ -85,9 +85,10 @@ CASES = [
      ["analysis.damping_margin", "greater than 0"]),
     ("damping margin above the structural damping", lambda d: ["validate", str(_sizing(
         d, damping_margin=0.015))], 2, ["analysis.damping_margin", "structural damping 0.01"]),
-    ("damping margin on the deformed geometry", lambda d: ["validate", str(_study(d, MODEL, {
-        **yaml.safe_load(_sizing(d, damping_margin=0.005).read_text())["analysis"],
-        "deformed_drivers": ["slsqp"]}))], 2, ["analysis.damping_margin", "initial geometry"]),
+    ("damping margin with unsteady aerodynamics", lambda d: ["validate", str(_study(
+        d, MODEL, yaml.safe_load(_sizing(d, damping_margin=0.005).read_text())["analysis"],
+        settings={"aerodynamics": "unsteady"}))], 2,
+     ["analysis.damping_margin", "quasi-steady aerodynamics only"]),
     ("failure case naming a missing actuator", lambda d: ["validate", str(_sizing(
         d, failure_cases=[{"name": "lost", "changes": {
             "structure.hinges.elevator.attachments[9].actuator_stiffness_nmprad": 0.0}}]))],

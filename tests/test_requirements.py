@@ -80,6 +80,43 @@ def _problem(damping_margin=0.015):
                          problem.initial, problem.points, settings, problem.names)
 
 
+@pytest.mark.slow
+def test_the_deformed_damping_margin_is_the_deformed_flutter_analysis_lowest_damping():
+    """On the deformed geometry the damping margin is assessed on a design, the static
+    equilibrium solved at every speed of its grid: its lowest damping ratio up to V_D is
+    the lowest of the V-g table of the flutter analysis with the deformation, on the same
+    speeds (the whole grid, ``full_sweep``) and the design's own modes -- another path
+    through the equilibria, the modal basis and the eigenvalues."""
+    from dataclasses import replace
+
+    from test_sizing import dsm_problem
+    from tdesign.aero.flight import FlightCondition
+    from tdesign.aeroelastic.analysis import FlutterSettings, flutter_analysis
+
+    problem = dsm_problem(targets=17.5, points=((4.0, 6.0),), deformed=True, n_modes=10)
+    settings = replace(problem.settings, damping=0.02, damping_margin=0.015,
+                       damping_speeds=12)
+    problem = type(problem)(problem.build, problem.parameters, problem.lower, problem.upper,
+                            problem.initial, problem.points, settings, problem.names)
+    assert not problem.evaluate(problem.initial).damping_points   # assessed, not constrained
+    design = problem.initial * np.array([1.1, 0.9, 1.0, 1.0, 1.0])
+    (index, lowest, speed, frequency), = problem.damping_assessment(design)
+    model = problem.build(design).with_setting(np.radians(6.0))
+    reference = flutter_analysis(model, FlightCondition(1.0, 1.225, np.radians(4.0), 0.0, {}),
+                                 FlutterSettings(n_modes=10, n_speeds=12, speed_max=17.5,
+                                                 damping=0.02, deformed=True,
+                                                 full_sweep=True))
+    table = reference.table
+    assert np.allclose(np.unique(table.speed_mps), damping_speeds(17.5, 12))
+    oscillatory = table[table.frequency_hz > 1e-3]
+    worst = oscillatory.loc[oscillatory.damping_ratio.idxmin()]
+    # stable to V_D, the aerodynamics taking much of the structural damping away
+    assert index == 0 and 0.0 < lowest < 0.5 * 0.02
+    assert lowest == pytest.approx(worst.damping_ratio, rel=1e-6)
+    assert speed == pytest.approx(worst.speed_mps)
+    assert frequency == pytest.approx(worst.frequency_hz, rel=1e-6)
+
+
 def test_the_sizing_problem_carries_the_damping_margin_with_exact_derivatives():
     """On the representative T-tail: one damping constraint per nominal point after the
     speed constraints, its gradient the central difference of the whole evaluation."""
@@ -168,6 +205,43 @@ def test_a_damping_margin_is_met_costs_mass_and_the_flutter_analysis_confirms_it
         assert lowest == pytest.approx(row.optimum_damping, rel=1e-5)
     report = (out / "report.md").read_text()
     assert "damping margin: required 0.009 damping ratio" in report
+
+
+@pytest.mark.slow
+def test_a_deformed_run_whose_assessed_damping_margin_misses_is_not_verified(tmp_path):
+    """With deformed drivers the damping margin is a constraint of the initial-geometry runs
+    and assessed on the deformed optimum (the static equilibrium at every grid speed): here
+    the deformed run, sized to the critical speed alone from the initial optimum, ends
+    lighter with its critical branch barely damped at V_D, misses the margin and is
+    reported not_verified -- never silently feasible -- and ``tdesign flutter --deformed``
+    on its optimum model finds the same lowest damping."""
+    import pandas as pd
+
+    from test_sizing import VARIABLES, sizing_study
+
+    path = sizing_study(tmp_path, target_speed_mps=17.5, margin=0.0, damping_margin=0.009,
+                        alpha_deg=[4.0], variables=[VARIABLES[1]], deformed_drivers=["slsqp"])
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out)]) == 0
+    runs = pd.read_csv(out / "sizing_runs.csv").set_index("run")
+    requirements = pd.read_csv(out / "sizing_requirements.csv")
+    damping = requirements[requirements.quantity == "damping_ratio"].set_index("run")
+    assert damping.loc["slsqp_initial", "requirement"] == "damping margin"
+    assert damping.loc["slsqp_initial", "optimum"] >= 0.009 * (1 - 1e-4)
+    assert runs.loc["slsqp_initial", "status"] == "ok"
+    assessed = damping.loc["slsqp_deformed"]
+    assert assessed.requirement.startswith("damping margin (assessed")
+    assert assessed.optimum < 0.009 and not assessed.binds
+    assert runs.loc["slsqp_deformed", "feasible"]             # on its constraints
+    assert runs.loc["slsqp_deformed", "status"] == "not_verified"
+    table = tmp_path / "vg"
+    assert main(["flutter", str(out / "optimum_models" / "slsqp_deformed.yaml"),
+                 "--alpha-deg", "4", "--phi-st-deg", "6", "--modes", "8", "--deformed",
+                 "--full-sweep", "--speed-max", "17.5", "--speeds", "12", "--out",
+                 str(table)]) == 0
+    vg = pd.read_csv(table / "vg.csv")
+    assert vg[vg.frequency_hz > 1e-3].damping_ratio.min() == pytest.approx(assessed.optimum,
+                                                                          rel=1e-5)
 
 
 @pytest.mark.slow

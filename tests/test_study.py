@@ -867,11 +867,12 @@ def test_local_workers_report_from_inside_their_cases(tmp_path):
 @pytest.mark.parametrize("workers", [1, 2])
 def test_the_costliest_ready_case_starts_first_and_follow_ups_run_with_the_rest(tmp_path,
                                                                                workers):
-    """Of the cases ready, the costliest starts first (in this process the order is exact);
-    a case that waits for another starts when that one is done; the payloads a finished case
-    asks for (``follow``) run in the same call, once each, before it returns, and ahead of
-    the cases not started yet however cheap they are (d costs less than a and goes first:
-    by cost alone the order would be b, a, c, d)."""
+    """Of the cases ready, the one heading the costliest chain starts first (in this
+    process the order is exact): a (1) with c (10) waiting for it goes before b (5), where
+    the cost alone would start b; a case that waits for another starts when that one is
+    done; the payloads a finished case asks for (``follow``) run in the same call, once
+    each, before it returns, and ahead of the cases not started yet however cheap they are
+    (d, 0.5, right after a).  By cost alone the order would be b, a, c, d."""
     from tdesign.analyses import kind
     from tdesign.study.cases import case_payload
     from tdesign.study.executors import run_cases
@@ -887,7 +888,7 @@ def test_the_costliest_ready_case_starts_first_and_follow_ups_run_with_the_rest(
               follow=lambda r: [payloads["d"]] if r["key"] in ("a", "b") else [])
     assert sorted(order) == ["a", "b", "c", "d"]        # d asked for twice, run once
     if workers == 1:
-        assert order == ["b", "d", "a", "c"]
+        assert order == ["a", "d", "c", "b"]
     assert order.index("c") > order.index("a")
 
 

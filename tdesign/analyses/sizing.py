@@ -23,6 +23,9 @@ from .sizing_tables import run_name, sizing_section, write_sizing_outputs
 
 
 VERIFY_REFRESHES = 2      # re-sizings of an optimum its checks do not confirm
+# designs a driver's run evaluates relative to SLSQP's, measured on the main job (SLSQP 23,
+# IPOPT 76, SCP 95 from the baseline): the costliest run starts first
+DRIVER_WORK = {"slsqp": 1.0, "trust-constr": 4.0, "ipopt": 3.0, "scp": 4.0}
 
 
 class SizingAnalysisSpec(EnvelopeSizingSpec):
@@ -41,7 +44,9 @@ class SizingAnalysisSpec(EnvelopeSizingSpec):
     damping_margin: Annotated[Number, Field(gt=0.0, lt=0.2)] | None = Field(
         None, description="damping ratio every branch keeps at every speed up to V_target "
         "in the nominal configuration (AC 25.629-1B: g = 0.03, 0.015), one aggregated "
-        "constraint per envelope point; below settings.damping")
+        "constraint per envelope point on the initial geometry, assessed on the optimum "
+        "(the static equilibrium at every grid speed) on the deformed one; below "
+        "settings.damping")
     damping_speeds: Annotated[int, Field(ge=2, le=200)] = Field(
         12, description="speeds of the damping-margin grid, up to V_target")
     drivers: list[Driver] = Field(["slsqp"], min_length=1, description="slsqp, trust-constr, "
@@ -132,11 +137,10 @@ class Sizing(AnalysisKind):
             raise context.error(f"expected a damping margin below the structural damping "
                                 f"{damping:g} of settings.damping (every branch starts there "
                                 "at zero speed)", ("analysis", "damping_margin"))
-        if margin is not None and (analysis.deformed_drivers or
-                                   context.spec.settings.aerodynamics == "unsteady"):
-            raise context.error("the damping margin is available on the initial geometry with "
-                                "quasi-steady aerodynamics only (no deformed_drivers, no "
-                                "unsteady settings)", ("analysis", "damping_margin"))
+        if margin is not None and context.spec.settings.aerodynamics == "unsteady":
+            raise context.error("the damping margin is available with quasi-steady "
+                                "aerodynamics only (no unsteady settings)",
+                                ("analysis", "damping_margin"))
         names = [variable_name(v) for v in analysis.variables]
         for index, band in enumerate(analysis.tolerances):
             where = ("analysis", "tolerances", index, "variable")
@@ -173,12 +177,15 @@ class Sizing(AnalysisKind):
         return [make_case(study, index, "sizing", run) for index, run in enumerate(runs)]
 
     def work(self, parameters: dict, settings: dict) -> float:
-        # measured in the main job: a run costs some 17 initial flutter sweeps per envelope
-        # point, eight times that with the static deformation
+        # measured in the main job: an SLSQP run costs some 17 initial flutter sweeps per
+        # envelope point, eight times that with the static deformation; the other drivers
+        # need more designs (DRIVER_WORK), a refresh about half of a first run's
         spec = parameters["sizing"]
         points = len(spec["alpha_deg"]) * len(spec["phi_st_deg"])
         deformed = 8.0 if parameters.get("geometry") == "deformed" else 1.0
-        return super().work(parameters, settings) * 17.0 * points * deformed
+        driver = DRIVER_WORK.get(parameters.get("driver"), 1.0)
+        refresh = 0.5 if parameters.get("refresh") else 1.0
+        return super().work(parameters, settings) * 17.0 * points * deformed * driver * refresh
 
     def evaluate(self, case: CaseInput) -> Outcome:
         """One sizing run (a sizing study's case or a Pareto front point's)."""

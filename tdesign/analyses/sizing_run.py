@@ -280,7 +280,8 @@ def run_sizing(data: dict, source: str, spec: dict, run: dict, settings: dict,
                                        - 1)),
             "active": bool(optimum.constraints[index] <= ACTIVE),
             "converged": index not in optimum.unconverged})
-    damping = damping_table(problem, baseline, optimum)
+    damping = damping_table(problem, baseline, optimum) if not problem_settings.deformed else \
+        assessed_damping_table(problem, initial, result.values)
     binding = [table[i] if i < len(points) else damping[i - len(points)]
                for i in result.binding_points]
     where = ", ".join((f"{r['case']}: " if r.get("case") else "")
@@ -350,7 +351,29 @@ def damping_table(problem: SizingProblem, baseline, optimum) -> list[dict]:
             "optimum_damping": float(lowest), "optimum_damping_speed_mps": float(speed),
             "optimum_damping_frequency_hz": float(frequency),
             "margin_pct": float(100 * optimum.damping[k]),
-            "active": bool(optimum.damping[k] <= ACTIVE)})
+            "active": bool(optimum.damping[k] <= ACTIVE), "constrained": True})
+    return rows
+
+
+def assessed_damping_table(problem: SizingProblem, baseline, optimum) -> list[dict]:
+    """:func:`damping_table`'s rows for a deformed-geometry run, whose damping margin is
+    assessed on its baseline and optimum designs (n,), the static equilibrium at every grid
+    speed, not constrained (``constrained`` False; the margin is ``zeta_min / zeta_req - 1``,
+    not the aggregate).  Empty without a damping margin."""
+    required = problem.settings.damping_margin
+    if required is None:
+        return []
+    rows = []
+    for (index, before, _, _), (_, lowest, speed, frequency) in zip(
+            problem.damping_assessment(baseline), problem.damping_assessment(optimum)):
+        point = problem.points[index]
+        rows.append({
+            "point": index, "case": "nominal", "alpha_deg": float(np.degrees(point.alpha)),
+            "phi_st_deg": float(np.degrees(point.phi_st)), "required_damping": required,
+            "baseline_damping": before, "optimum_damping": lowest,
+            "optimum_damping_speed_mps": speed, "optimum_damping_frequency_hz": frequency,
+            "margin_pct": float(100 * (lowest / required - 1.0)),
+            "active": False, "constrained": False})
     return rows
 
 

@@ -49,14 +49,25 @@ def requirement_rows(name: str, outputs: dict) -> list[dict]:
                      "binds": bool(group.active.any())})
     damping = pd.DataFrame(outputs.get("damping_points") or [])
     if len(damping):
-        rows.append({"run": name, "requirement": "damping margin", "case": "nominal",
-                     "quantity": "damping_ratio",
+        # a deformed run's margin is assessed on its optimum, not one of its constraints
+        assessed = "constrained" in damping and not bool(damping.constrained.all())
+        rows.append({"run": name, "requirement": "damping margin" + (
+                         " (assessed, equilibrium at every speed)" if assessed else ""),
+                     "case": "nominal", "quantity": "damping_ratio",
                      "required": float(damping.required_damping.iloc[0]),
                      "baseline": float(damping.baseline_damping.min()),
                      "optimum": float(damping.optimum_damping.min()),
                      "margin_pct": float(damping.margin_pct.min()),
                      "binds": bool(damping.active.any())})
     return rows
+
+
+def assessed_short(outputs: dict) -> bool:
+    """Whether a run's optimum misses a requirement assessed on it rather than constrained
+    (a deformed run's damping margin): then it is not verified, whatever its checks say."""
+    return any(not row.get("constrained", True)
+               and row["optimum_damping"] < row["required_damping"] * (1.0 - 1e-4)
+               for row in outputs.get("damping_points") or [])
 
 
 def _case_costs(runs: list[dict], requirements: list[dict]) -> None:
@@ -85,11 +96,14 @@ def sizing_tables(records: list[dict], verified: dict[str, bool] | None = None
         parameters = record.get("inputs", {}).get("parameters", {})
         name = run_name({**parameters, "without_case": parameters.get("without_case")})
         status = record["status"]
-        if status == "ok" and verified.get(name) is False:
+        checked = verified.get(name)
+        if outputs and assessed_short(outputs):
+            checked = False
+        if status == "ok" and checked is False:
             status = "not_verified"
         runs.append({"run": name, "driver": parameters.get("driver"),
                      "geometry": parameters.get("geometry"), "status": status,
-                     "verified": verified.get(name),
+                     "verified": checked,
                      **{k: outputs.get(k) for k in (
                          "started_from", "refresh", "feasible", "mass_kg", "baseline_mass_kg",
                          "mass_change_pct",

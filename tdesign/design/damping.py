@@ -33,6 +33,7 @@ from .reduced import ReducedStructure, damping_derivative
 
 KS_WEIGHT = 100.0     # on c normalised by zeta_req: 160 equal terms cost 5 % of the margin
 OSCILLATORY = 1e-6    # |omega| / |s| below this: a real (non-oscillatory) root, not a branch
+CUTOFF = 36.0         # KS weights below exp(-36) = 2e-16 of the largest: no gradient term
 
 
 @dataclass(frozen=True)
@@ -63,38 +64,36 @@ def damping_margin(reduced: ReducedStructure, cq: np.ndarray, cqdot: np.ndarray,
                    weight: float = KS_WEIGHT) -> DampingMargin:
     """The aggregated damping margin of the reduced system (quasi-steady ``Cq``, ``Cqdot``
     per ``rho V^2``, ``rho V``) at ``speeds`` [m/s], for the required damping ratio
-    ``required``; ``derivatives`` the ``(dK~, dM~)`` of each design variable."""
+    ``required``; ``derivatives`` the ``(dK~, dM~)`` of each design variable.
+
+    The roots at every speed come from the eigenvalues alone; the eigenvectors, and the
+    derivatives, only where a root's KS weight is above ``exp(-CUTOFF)`` of the largest: the
+    other terms of the gradient are below round-off (on the main job: one or two speeds of
+    twelve, a few roots of each)."""
     m = reduced.size
     aero = QuasiSteady(cq, cqdot)
+    states = [aero.state_matrix(reduced, float(speed), density) for speed in speeds]
+    roots = []
+    for state in states:
+        values = np.linalg.eigvals(state)
+        roots.append(values[values.imag > OSCILLATORY * np.abs(values)])
+    if not any(len(values) for values in roots):
+        return DampingMargin(np.inf, np.zeros(len(derivatives)), np.inf, np.nan, np.nan)
+    smallest = min(float((_ratios(values) / required - 1.0).min())
+                   for values in roots if len(values))
     inverse_mass = np.linalg.inv(reduced.mass)
     d_damping = [damping_derivative(reduced, d_k, d_m) for d_k, d_m in derivatives]
-    ratios, slopes, where = [], [], []
-    for speed in speeds:
-        state = aero.state_matrix(reduced, float(speed), density)
-        values, left, right = linalg.eig(state, left=True, right=True)
-        keep = values.imag > OSCILLATORY * np.abs(values)
-        values, left, right = values[keep], left[:, keep], right[:, keep]
-        if not len(values):
-            continue
-        stiffness_part = -state[m:, :m]          # M~^-1 (K~ - rho V^2 Cq)
-        damping_part = -state[m:, m:]            # M~^-1 (D~ - rho V Cqdot)
-        lower_left, upper_right, lower_right = left[m:].conj(), right[:m], right[m:]
-        normal = np.einsum("ir,ir->r", left.conj(), right)
-        d_values = np.empty((len(derivatives), len(values)), dtype=complex)
-        for i, ((d_k, d_m), d_d) in enumerate(zip(derivatives, d_damping)):
-            # d(M^-1 X) = M^-1 (dX - dM M^-1 X); the lower blocks of A are -M^-1 X
-            d_lower_k = -inverse_mass @ (d_k - d_m @ stiffness_part)
-            d_lower_d = -inverse_mass @ (d_d - d_m @ damping_part)
-            d_values[i] = (np.einsum("ir,ij,jr->r", lower_left, d_lower_k, upper_right)
-                           + np.einsum("ir,ij,jr->r", lower_left, d_lower_d, lower_right)
-                           ) / normal
-        sigma, omega, size = values.real, values.imag, np.abs(values)
-        ratios.append(-sigma / size)
-        # zeta = -sigma / |s|: d zeta = -(omega^2 d sigma - sigma omega d omega) / |s|^3
-        slopes.append(-(omega**2 * d_values.real - sigma * omega * d_values.imag) / size**3)
-        where.extend((float(speed), float(w / (2.0 * np.pi))) for w in omega)
-    if not ratios:
-        return DampingMargin(np.inf, np.zeros(len(derivatives)), np.inf, np.nan, np.nan)
+    slopes = []
+    for k, state in enumerate(states):
+        slope = np.zeros((len(derivatives), len(roots[k])))
+        if len(roots[k]) and (_ratios(roots[k]) / required - 1.0).min() \
+                <= smallest + CUTOFF / weight:
+            roots[k], slope = _root_slopes(state, m, inverse_mass, derivatives, d_damping,
+                                           required, smallest + CUTOFF / weight)
+        slopes.append(slope)
+    ratios = [_ratios(values) for values in roots]
+    where = [(float(speed), float(w / (2.0 * np.pi)))
+             for speed, values in zip(speeds, roots) for w in values.imag]
     zeta = np.concatenate(ratios)
     d_zeta = np.concatenate(slopes, axis=1)
     margins = zeta / required - 1.0
@@ -103,3 +102,39 @@ def damping_margin(reduced: ReducedStructure, cq: np.ndarray, cqdot: np.ndarray,
     value = margins[lowest] - np.log(shifted.sum()) / weight
     gradient = d_zeta @ (shifted / shifted.sum()) / required
     return DampingMargin(float(value), gradient, float(zeta[lowest]), *where[lowest])
+
+
+def _ratios(values: np.ndarray) -> np.ndarray:
+    """Damping ratios ``-sigma / |s|`` of roots ``s`` (r,)."""
+    return -values.real / np.abs(values)
+
+
+def _root_slopes(state: np.ndarray, m: int, inverse_mass: np.ndarray, derivatives,
+                 d_damping, required: float, below: float) -> tuple[np.ndarray, np.ndarray]:
+    """The oscillatory roots (r,) of the state matrix (2m, 2m) with their eigenvectors, and
+    ``d zeta / dx`` (n, r) of those whose margin ``zeta / required - 1`` is at most
+    ``below`` (zero for the others, whose KS weight is below round-off)."""
+    values, left, right = linalg.eig(state, left=True, right=True)
+    keep = values.imag > OSCILLATORY * np.abs(values)
+    values, left, right = values[keep], left[:, keep], right[:, keep]
+    slope = np.zeros((len(derivatives), len(values)))
+    near = np.flatnonzero(_ratios(values) / required - 1.0 <= below)
+    if not len(near) or not derivatives:
+        return values, slope
+    left, right, near_values = left[:, near], right[:, near], values[near]
+    stiffness_part = -state[m:, :m]          # M~^-1 (K~ - rho V^2 Cq)
+    damping_part = -state[m:, m:]            # M~^-1 (D~ - rho V Cqdot)
+    lower_left, upper_right, lower_right = left[m:].conj(), right[:m], right[m:]
+    normal = np.einsum("ir,ir->r", left.conj(), right)
+    d_values = np.empty((len(derivatives), len(near)), dtype=complex)
+    for i, ((d_k, d_m), d_d) in enumerate(zip(derivatives, d_damping)):
+        # d(M^-1 X) = M^-1 (dX - dM M^-1 X); the lower blocks of A are -M^-1 X
+        d_lower_k = -inverse_mass @ (d_k - d_m @ stiffness_part)
+        d_lower_d = -inverse_mass @ (d_d - d_m @ damping_part)
+        d_values[i] = (np.einsum("ir,ij,jr->r", lower_left, d_lower_k, upper_right)
+                       + np.einsum("ir,ij,jr->r", lower_left, d_lower_d, lower_right)
+                       ) / normal
+    sigma, omega, size = near_values.real, near_values.imag, np.abs(near_values)
+    # zeta = -sigma / |s|: d zeta = -(omega^2 d sigma - sigma omega d omega) / |s|^3
+    slope[:, near] = -(omega**2 * d_values.real - sigma * omega * d_values.imag) / size**3
+    return values, slope

@@ -19,13 +19,12 @@ checked in the tests against finite differences of the whole matched solve).
 from __future__ import annotations
 
 import hashlib
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import dataclass, field, replace
 from typing import Callable, MutableMapping
 
 import numpy as np
 
 from ..aero.flight import FlightCondition
-from ..aeroelastic.analysis import FlutterSettings
 from ..aeroelastic.stability import Stability, critical_speed
 from ..aeroelastic.static import displaced_base, static_equilibrium
 from ..coupling.generalized import linearisation_base, scaled_forces
@@ -40,74 +39,10 @@ from .evaluation import DesignEvaluation
 from .parameters import (DesignParameter, mass_derivative, matrix_derivatives,
                          projected_derivatives)
 from .reduced import ReducedStructure, reduce
+from .settings import EnvelopePoint, SizingSettings
 from .unsteady_critical import basis_forces, unsteady_critical_speed
 
 MATCH_STEPS = 8       # secant steps of the matched point V = V_crit(equilibrium at V): 2-4 do
-
-
-@dataclass(frozen=True)
-class EnvelopePoint:
-    """One flight condition of the envelope: angle of attack and stabilizer setting [rad],
-    in configuration ``case`` (0 the nominal one, ``k`` the problem's k-th failure case)."""
-
-    alpha: float
-    phi_st: float
-    case: int = 0
-
-    @property
-    def label(self) -> str:
-        return (f"alpha {np.degrees(self.alpha):+.4g} deg, "
-                f"phi_st {np.degrees(self.phi_st):+.4g} deg")
-
-
-@dataclass(frozen=True)
-class SizingSettings(FlutterSettings):
-    """The requirement and the critical-speed search of a sizing problem.
-
-    The search fields are :class:`FlutterSettings`'; besides: target_speed ``V_target``
-    [m/s]; margin, required ``V >= (1 + margin) V_target``; speed_max, the upper end of each
-    search [m/s] (default 1.5 V_req); deformed, include the static aeroelastic deformation
-    (matched-point speed); damping_margin, the damping ratio every branch must keep up to
-    ``V_target`` (= ``V_D``) at ``damping_speeds`` grid speeds, at the nominal points
-    (:mod:`.damping`; ``None``: no such constraint).
-    """
-
-    speed_max: float | None = None
-    n_speeds: int = 40
-    target_speed: float = 1.0
-    margin: float = 0.0
-    damping_margin: float | None = None
-    damping_speeds: int = 12
-
-    def __post_init__(self) -> None:
-        if not (self.target_speed > 0.0 and self.margin >= 0.0):
-            raise InputError("expected target_speed > 0 and margin >= 0",
-                             field="target_speed")
-        search = {f.name: getattr(self, f.name) for f in fields(FlutterSettings)}
-        FlutterSettings(**{**search, "speed_max": self.top_speed})   # validates the search
-        if self.damping_margin is not None:
-            if not 0.0 < self.damping_margin < min(0.2, self.damping):
-                raise InputError("expected a damping margin in (0, 0.2) below the structural "
-                                 f"damping {self.damping:g} (every branch starts there at zero "
-                                 "speed)", field="damping_margin")
-            if self.deformed or self.aerodynamics == "unsteady":
-                raise InputError("the damping margin is available on the initial geometry "
-                                 "with quasi-steady aerodynamics only", field="damping_margin")
-        if self.aerodynamics == "unsteady" and self.deformed:
-            raise InputError("a sizing on the deformed geometry with unsteady aerodynamics is "
-                             "not available yet: use the initial geometry, or quasi_steady",
-                             field="settings.aerodynamics")
-
-    @property
-    def required_speed(self) -> float:
-        return (1.0 + self.margin) * self.target_speed
-
-    @property
-    def top_speed(self) -> float:
-        return self.speed_max or 1.5 * self.required_speed
-
-    def speeds(self) -> np.ndarray:
-        return np.linspace(self.top_speed / self.n_speeds, self.top_speed, self.n_speeds)
 
 
 @dataclass
@@ -318,7 +253,8 @@ class SizingProblem:
                         gradients[index], critical, reduced, cq, equilibrium, derivatives)
                 if not critical.converged:
                     unconverged.append(index)
-                if settings.damping_margin is not None and point.case == 0:
+                if settings.damping_margin is not None and point.case == 0 and \
+                        not settings.deformed:
                     margins[index] = damping_margin(
                         reduced, cq, cqdot, settings.density, damping_speeds(
                             settings.target_speed, settings.damping_speeds),
@@ -368,9 +304,7 @@ class SizingProblem:
         Returns the critical point, its (Cq, Cqdot) on the basis, the static solves and the
         equilibrium data the gradient needs (``None`` without an equilibrium)."""
         settings = self.settings
-        shapes = basis.shapes @ reduced.vectors          # the design's Ritz modes
-        modes = replace(basis.modes, assembly=assembly, shapes=shapes, omega=reduced.omega,
-                        frequencies_hz=reduced.omega / (2 * np.pi))
+        modes = self._design_modes(basis, reduced, assembly)
         reference = linearisation_base(model, self._condition(point, 1.0), "full", assembly)
         cq, cqdot = self._coefficients(model, assembly, basis, point, reference,
                                        np.zeros(reduced.size))
@@ -399,16 +333,8 @@ class SizingProblem:
                 return critical, cq, cqdot, solves, None
             amplitudes = equilibrium.amplitudes
             fixed = reduced.vectors @ amplitudes            # on the basis
-            if settings.linearization == "full":
-                # the equilibrium's own linearisation, on the design's modes Phi0 Psi, is the
-                # one wanted: back to the basis by Psi^-1 = Psi^T M~ (the linearisation is
-                # bilinear in the motions), instead of a lattice rebuilt and linearised again
-                to_basis = reduced.vectors.T @ reduced.mass
-                cq, cqdot = (to_basis.T @ matrix @ to_basis
-                             for matrix in equilibrium.coefficients)
-            else:
-                cq, cqdot = self._coefficients(model, assembly, basis, point, reference,
-                                               fixed)
+            cq, cqdot = self._equilibrium_coefficients(model, assembly, basis, reduced, point,
+                                                       reference, equilibrium)
             critical = critical_speed(reduced, cq, cqdot, settings.density,
                                       settings.speeds(), basis.labels, settings.tolerance)
             state = (model, assembly, basis, point, reference, fixed, speed)
@@ -425,6 +351,67 @@ class SizingProblem:
             speed = float(np.clip(speed, settings.speeds()[0], settings.speeds()[-1]))
         critical = replace(critical, converged=critical.converged and matched, iterations=step)
         return critical, cq, cqdot, solves, state
+
+    def _equilibrium_coefficients(self, model, assembly, basis: _Basis,
+                                  reduced: ReducedStructure, point: EnvelopePoint, reference,
+                                  equilibrium) -> tuple[np.ndarray, np.ndarray]:
+        """(Cq, Cqdot) on the basis, unit speed and density, linearised about the static
+        ``equilibrium`` (solved on the design's modes ``basis @ reduced.vectors``)."""
+        if self.settings.linearization == "full":
+            # the equilibrium's own linearisation, on the design's modes Phi0 Psi, is the
+            # one wanted: back to the basis by Psi^-1 = Psi^T M~ (the linearisation is
+            # bilinear in the motions), instead of a lattice rebuilt and linearised again
+            to_basis = reduced.vectors.T @ reduced.mass
+            return tuple(to_basis.T @ matrix @ to_basis for matrix in equilibrium.coefficients)
+        return self._coefficients(model, assembly, basis, point, reference,
+                                  reduced.vectors @ equilibrium.amplitudes)
+
+    def _design_modes(self, basis: _Basis, reduced: ReducedStructure, assembly: Assembly):
+        """The design's Ritz modes on the basis, as the static solver takes them."""
+        return replace(basis.modes, assembly=assembly, shapes=basis.shapes @ reduced.vectors,
+                       omega=reduced.omega, frequencies_hz=reduced.omega / (2 * np.pi))
+
+    def damping_assessment(self, values) -> tuple[tuple[int, float, float, float], ...]:
+        """The damping margin of design ``values`` (n,) on the deformed geometry, where it is
+        assessed rather than constrained: per nominal point ``(index, lowest damping ratio,
+        its speed [m/s], its frequency [Hz])`` over the margin's grid up to ``V_D``, each grid
+        speed with the static equilibrium at that speed (the design's own modes).  An
+        equilibrium not found at a grid speed (a divergence below ``V_D``) is a damping of
+        ``-inf`` there."""
+        settings = self.settings
+        own = self.with_basis(np.asarray(values, dtype=float))
+        model = own.build(np.asarray(values, dtype=float))
+        grid = damping_speeds(settings.target_speed, settings.damping_speeds)
+        found = []
+        for (case, phi_st), basis in own._basis().items():
+            if case != 0:
+                continue
+            turned = model.with_setting(phi_st)
+            assembly = assemble(turned.structure)
+            reduced = reduce(basis.shapes, assembly, settings.damping)
+            modes = self._design_modes(basis, reduced, assembly)
+            for index, point in enumerate(self.points):
+                if (point.case, point.phi_st) != (0, phi_st):
+                    continue
+                reference = linearisation_base(turned, self._condition(point, 1.0), "full",
+                                               assembly)
+                lowest, amplitudes = (np.inf, np.nan, np.nan), None
+                for speed in grid:
+                    equilibrium = static_equilibrium(
+                        turned, self._condition(point, float(speed)), modes, "full",
+                        initial_amplitudes=amplitudes, reference=reference)
+                    if not equilibrium.converged:
+                        lowest = (-np.inf, float(speed), 0.0)
+                        break
+                    amplitudes = equilibrium.amplitudes
+                    cq, cqdot = self._equilibrium_coefficients(turned, assembly, basis, reduced,
+                                                               point, reference, equilibrium)
+                    margin = damping_margin(reduced, cq, cqdot, settings.density,
+                                            np.array([speed]), settings.damping_margin, [])
+                    if margin.lowest < lowest[0]:
+                        lowest = (margin.lowest, margin.speed, margin.frequency_hz)
+                found.append((index, *map(float, lowest)))
+        return tuple(found)
 
     def _with_deformation(self, frozen: np.ndarray, critical: Stability,
                           reduced: ReducedStructure, cq: np.ndarray, state,

@@ -88,10 +88,12 @@ def run_cases(payloads: Iterable[dict], workers: int = 1, scheduler: str | None 
         all of them, and ahead of the cases not started yet: they continue work already
         under way, whose outcome may ask for more (a check waiting behind fresh runs holds
         up its refresh).
-    work : what a payload costs; of the cases ready (the follow-ups first), the costliest
-        starts first (the longest processing time rule: a long case that becomes ready
-        while short ones wait does not end the run alone), and local workers take a case
-        only when one is free.
+    work : what a payload costs; of the cases ready (the follow-ups first), the one heading
+        the costliest chain starts first -- its own cost plus that of the longest chain of
+        cases waiting for it (the critical-path rule: a short run that a long one waits for
+        goes before a longer run nothing waits for; a long case that becomes ready while
+        short ones wait does not end the run alone) --, and local workers take a case only
+        when one is free.
     """
     pending = list(payloads)
     if not pending:
@@ -123,10 +125,14 @@ def run_cases(payloads: Iterable[dict], workers: int = 1, scheduler: str | None 
         on_result(record)
         pending.extend(following)
 
+    def chain(payload: dict) -> float:
+        """The cost of ``payload`` and of the longest chain of cases waiting for it."""
+        waiting = [p for p in pending if after.get(p["key"]) == payload["key"]]
+        return (0.0 if work is None else work(payload)) + max(map(chain, waiting), default=0.0)
+
     def costliest_first(chosen: list[dict]) -> list[dict]:
         # stable: cases of equal rank keep their order
-        return sorted(chosen, key=lambda p: (p["key"] not in followups,
-                                             0.0 if work is None else -work(p)))
+        return sorted(chosen, key=lambda p: (p["key"] not in followups, -chain(p)))
 
     if scheduler:
         from distributed import Client, as_completed as dask_completed
@@ -140,8 +146,7 @@ def run_cases(payloads: Iterable[dict], workers: int = 1, scheduler: str | None 
             def submit(payload: dict):
                 # the cluster schedules; the cost only orders what is waiting (a
                 # follow-up ahead of every case not started yet)
-                rank = (0.0 if work is None else work(payload)) + (
-                    1e12 if payload["key"] in followups else 0.0)
+                rank = chain(payload) + (1e12 if payload["key"] in followups else 0.0)
                 return client.submit(evaluate_case, payload, pure=False, priority=rank)
 
             running = dask_completed([submit(p) for p in ready()])
