@@ -11,10 +11,11 @@ same driver's initial-geometry optimum (its time excludes that initial run's).
 
 ``--main-job`` instead runs the main job itself, ``tdesign run studies/dsm_sizing.yaml`` (its
 two workers, the optimum checks on the refined lattices and 32 modes, the refreshes of an
-optimum they do not confirm, the report) into a scratch folder, twice: with its initial-geometry
-drivers alone (``deformed_drivers`` emptied; goal under 5 minutes on 2 cores) and whole (goal
-under 15 minutes); it prints each wall time and each sizing run's time, evaluations, mass and
-whether its optimum was verified.
+optimum they do not confirm, the report) into a scratch folder (``--keep DIR``: into DIR),
+twice: with its initial-geometry drivers alone (``deformed_drivers`` emptied; goal under 5
+minutes on 2 cores) and whole (goal under 15 minutes); it prints each wall time and each
+sizing run's evaluations, mass, whether its optimum was verified and its requirements
+(required, baseline, optimum, binds).
 """
 
 from __future__ import annotations
@@ -40,13 +41,16 @@ def problem_of(study, deformed: bool) -> SizingProblem:
                           study.spec.settings.model_dump(mode="json"), deformed)[0]
 
 
-def main_job() -> None:
+def main_job(keep: str | None = None) -> None:
     import pandas as pd
     import yaml
 
     for label, goal, initial_only in (("initial-geometry drivers", 5.0, True),
                                       ("whole main job", 15.0, False)):
-        with tempfile.TemporaryDirectory() as folder:
+        with tempfile.TemporaryDirectory() as scratch:
+            folder = scratch if keep is None else str(Path(keep) / (
+                "initial" if initial_only else "whole"))
+            Path(folder).mkdir(parents=True, exist_ok=True)
             study = yaml.safe_load(STUDY.read_text())
             study["model"] = str(STUDY.parent / study["model"])
             if initial_only:
@@ -58,6 +62,7 @@ def main_job() -> None:
                             str(Path(folder) / "out")], check=True, stdout=subprocess.DEVNULL)
             wall = time.perf_counter() - start
             table = pd.read_csv(Path(folder) / "out" / "sizing_runs.csv")
+            requirements = pd.read_csv(Path(folder) / "out" / "sizing_requirements.csv")
         print(f"{STUDY.name}, {label}: {wall:.1f} s = {wall / 60:.2f} min (goal under "
               f"{goal:g} min)")
         # (a refreshed run's evaluations are its last refresh's)
@@ -65,6 +70,10 @@ def main_job() -> None:
             refresh = 0 if pd.isna(row.refresh) else int(row.refresh)
             print(f"  {row.run:<56} {row.evaluations:4d} evaluations, {row.mass_kg:.4f} kg, "
                   f"{row.status}, verified {row.verified}, refreshes {refresh}")
+            for need in requirements[requirements.run == row.run].itertuples():
+                print(f"    {need.requirement}: required {need.required:.4g}, baseline "
+                      f"{need.baseline:.4g}, optimum {need.optimum:.4g}"
+                      + (" (binds)" if need.binds else ""))
 
 
 def main() -> None:
@@ -73,9 +82,10 @@ def main() -> None:
     parser.add_argument("--drivers", default="slsqp,trust-constr,ipopt,scp")
     parser.add_argument("--main-job", action="store_true",
                         help="time `tdesign run studies/dsm_sizing.yaml` itself")
+    parser.add_argument("--keep", help="with --main-job: keep both runs' outputs under DIR")
     args = parser.parse_args()
     if args.main_job:
-        main_job()
+        main_job(args.keep)
         return
     study = load_study(STUDY)
     analysis = study.spec.analysis

@@ -1,8 +1,9 @@
 # The main job: minimum-mass sizing of the calibrated reference T-tail
 # (models/dsm_ttail_calibrated.yaml) to requirements in the form CS 25.629 states them: the
-# nominal configuration flutter-free to 1.15 V_D, and each failure of the flutter-prevention
-# system -- an actuator disconnected down to a residual stiffness -- flutter-free to V_D, over a
-# 3 x 3 envelope of angle of attack and stabilizer setting.
+# nominal configuration flutter-free to 1.15 V_D with a damping margin on every branch up to
+# V_D, and each failure of the flutter-prevention system -- an actuator disconnected down to a
+# residual stiffness -- flutter-free to V_D, over a 3 x 3 envelope of angle of attack and
+# stabilizer setting.
 #
 # V_D = 12 m/s: the baseline misses the nominal requirement (on the sizing's 24 modes its
 # lowest critical speed is 13.07 m/s, fin torsion with fin bending at alpha +4 / phi_st +6 deg,
@@ -26,6 +27,11 @@ model: models/dsm_ttail_calibrated.yaml
 analysis:
   kind: sizing
   dive_speed_mps: 12.0            # V_D; the nominal margin is the rule's 15 %
+  # "a proper margin of stability at all speeds up to V_D": every branch's total damping ratio
+  # at least 0.008 at 12 speeds up to V_D (the model's structural damping is 0.01, so
+  # AC 25.629-1B's 0.015 is out of reach of any design; the baseline keeps 0.0097): a
+  # constraint of the initial-geometry runs, assessed on the deformed optimum
+  damping_margin: 0.008
   alpha_deg: [-4.0, 0.0, 4.0]
   phi_st_deg: [-6.0, 0.0, 6.0]
   drivers: [slsqp, ipopt, scp]

@@ -208,19 +208,25 @@ def test_a_damping_margin_is_met_costs_mass_and_the_flutter_analysis_confirms_it
 
 
 @pytest.mark.slow
-def test_a_deformed_run_whose_assessed_damping_margin_misses_is_not_verified(tmp_path):
-    """With deformed drivers the damping margin is a constraint of the initial-geometry runs
-    and assessed on the deformed optimum (the static equilibrium at every grid speed): here
-    the deformed run, sized to the critical speed alone from the initial optimum, ends
-    lighter with its critical branch barely damped at V_D, misses the margin and is
-    reported not_verified -- never silently feasible -- and ``tdesign flutter --deformed``
-    on its optimum model finds the same lowest damping."""
+def test_the_damping_margin_is_verified_on_more_modes_and_assessed_on_the_deformed_optimum(
+        tmp_path):
+    """A damping margin is a constraint of the initial-geometry runs and verified by their
+    optimum checks (the lowest damping ratio of each check's V-g table up to V_D, V_D on its
+    grid); on the deformed geometry it is assessed on the optimum (the static equilibrium at
+    every grid speed).  Here both runs are caught: the initial optimum keeps 0.009 on its
+    sizing model (8 modes) but its critical branch is damped only 0.006 at V_D on 10 modes
+    (its flutter speed 2 % lower there), and the deformed run, sized to the critical speed
+    alone from it, ends with that branch barely damped at V_D; each is not_verified -- never
+    silently feasible --, and ``tdesign flutter`` on the optimum models finds the same lowest
+    damping ratios."""
     import pandas as pd
 
     from test_sizing import VARIABLES, sizing_study
 
     path = sizing_study(tmp_path, target_speed_mps=17.5, margin=0.0, damping_margin=0.009,
                         alpha_deg=[4.0], variables=[VARIABLES[1]], deformed_drivers=["slsqp"])
+    study = yaml.safe_load(path.read_text())
+    path.write_text(yaml.safe_dump({**study, "outputs": {"convergence_modes": 10}}))
     out = tmp_path / "out"
     assert main(["run", str(path), "--out", str(out)]) == 0
     runs = pd.read_csv(out / "sizing_runs.csv").set_index("run")
@@ -228,12 +234,12 @@ def test_a_deformed_run_whose_assessed_damping_margin_misses_is_not_verified(tmp
     damping = requirements[requirements.quantity == "damping_ratio"].set_index("run")
     assert damping.loc["slsqp_initial", "requirement"] == "damping margin"
     assert damping.loc["slsqp_initial", "optimum"] >= 0.009 * (1 - 1e-4)
-    assert runs.loc["slsqp_initial", "status"] == "ok"
     assessed = damping.loc["slsqp_deformed"]
     assert assessed.requirement.startswith("damping margin (assessed")
     assert assessed.optimum < 0.009 and not assessed.binds
-    assert runs.loc["slsqp_deformed", "feasible"]             # on its constraints
-    assert runs.loc["slsqp_deformed", "status"] == "not_verified"
+    assert runs.feasible.all()                                # on their constraints
+    assert (runs.status == "not_verified").all()
+    # the deformed run's assessment, through the deformed flutter analysis on every speed
     table = tmp_path / "vg"
     assert main(["flutter", str(out / "optimum_models" / "slsqp_deformed.yaml"),
                  "--alpha-deg", "4", "--phi-st-deg", "6", "--modes", "8", "--deformed",
@@ -242,6 +248,28 @@ def test_a_deformed_run_whose_assessed_damping_margin_misses_is_not_verified(tmp
     vg = pd.read_csv(table / "vg.csv")
     assert vg[vg.frequency_hz > 1e-3].damping_ratio.min() == pytest.approx(assessed.optimum,
                                                                           rel=1e-5)
+    # the initial optimum's checks: every critical speed meets 17.5 m/s, the damping margin
+    # holds on its own 8 modes and not on 10 (a deformed check strides over well-damped
+    # speeds, so its table need not hold V_D: the assessment stands for it)
+    checks = pd.read_csv(out / "sizing_mesh_convergence.csv")
+    checks = checks[checks.kind.isin(["refinement", "modes"])].set_index(["run", "kind"])
+    assert checks.meets.all()
+    assert checks.loc[("slsqp_initial", "refinement"), "meets_damping"]
+    assert not checks.loc[("slsqp_initial", "modes"), "meets_damping"]
+    assert checks.loc[("slsqp_initial", "modes"), "lowest_damping"] < 0.009
+    assert checks.loc["slsqp_deformed"].lowest_damping.isna().all()
+    for modes, kind in ((8, "refinement"), (10, "modes")):
+        top = 17.5 * 40 / math.floor(40 * 17.5 / (1.5 * 17.5))       # V_D on the grid
+        table = tmp_path / f"check_vg_{modes}"
+        assert main(["flutter", str(out / "optimum_models" / "slsqp_initial.yaml"),
+                     "--alpha-deg", "4", "--phi-st-deg", "6", "--modes", str(modes),
+                     "--speed-max", str(top), "--speeds", "40", "--out", str(table)]) == 0
+        vg = pd.read_csv(table / "vg.csv")
+        assert np.isclose(vg.speed_mps, 17.5).any()
+        vg = vg[(vg.frequency_hz > 1e-3) & (vg.speed_mps <= 17.5 * (1 + 1e-9))]
+        assert checks.loc[("slsqp_initial", kind), "lowest_damping"] == pytest.approx(
+            vg.damping_ratio.min(), rel=1e-6)
+    assert "lowest damping ratio up to V_D" in (out / "report.md").read_text()
 
 
 @pytest.mark.slow

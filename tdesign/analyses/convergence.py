@@ -258,8 +258,14 @@ def optimum_checks(context: RunContext, case: Case, outputs: dict) -> list[tuple
     critical = min(outputs["points"], key=margin)
     checked = [p for p in outputs["points"] if p.get("active")] or [critical]
     top = analysis.speed_max_mps or 1.5 * outputs["required_speed_mps"]
+    count = max(analysis.n_speeds, 40)
+    dive = getattr(analysis, "target_speed_mps", None)
+    if getattr(analysis, "damping_margin", None) is not None and dive is not None:
+        # V_D on the grid (its top raised to the next multiple): the damping margin is
+        # verified on the V-g table up to V_D, where the critical branch is least damped
+        top = dive * count / max(math.floor(count * dive / top), 1)
     settings = {**study.spec.settings.model_dump(mode="json"), "speed_max_mps": top,
-                "speed_min_mps": None, "n_speeds": max(analysis.n_speeds, 40)}
+                "speed_min_mps": None, "n_speeds": count}
     own = study.spec.settings.mesh_refinement
     refinements = sorted(set(spec.refinements if spec else []) | {own})
     for point in checked:
@@ -344,6 +350,14 @@ def check_optima(context: RunContext, optima: list[tuple[str, Case, dict]]) -> l
     planned = [({"run": run, **where}, runs) for run, case, outputs in optima
                for where, runs in optimum_checks(context, case, outputs)]
     checks = iter(_run(context, [payload for _, runs in planned for *_, payload in runs]))
+    # a sizing's damping margin, verified on each initial-geometry check of a nominal point
+    # too: the lowest damping ratio of the check's V-g table up to V_D (the whole grid, V_D
+    # on it).  A deformed check strides over the well-damped speeds (each costs an
+    # equilibrium), so its table does not hold V_D: the deformed optimum's margin is the
+    # assessment of its run (every grid speed's equilibrium)
+    analysis = study.spec.analysis
+    damping = getattr(analysis, "damping_margin", None)
+    dive = getattr(analysis, "target_speed_mps", None)
     rows = []
     for where, runs in planned:
         required = where["required_speed_mps"]
@@ -360,6 +374,13 @@ def check_optima(context: RunContext, optima: list[tuple[str, Case, dict]]) -> l
                          else 100 * (speed / required - 1),
                          "meets": None if speed is None else bool(speed >= required),
                          "status": check["status"], "observed_order": None})
+            if damping is not None and dive is not None and \
+                    where.get("case", "nominal") == "nominal" and \
+                    payload["parameters"]["geometry"] == "initial":
+                lowest = lowest_damping(check.get("outputs") or {}, dive)
+                rows[-1].update({"required_damping": damping, "lowest_damping": lowest,
+                                 "meets_damping": None if lowest is None
+                                 else bool(lowest >= damping * (1.0 - 1e-4))})
         limit, order = richardson(*zip(*values)) if len(values) >= 3 else (None, None)
         rows.append({**where, "kind": "richardson", "refinement": math.inf,
                      "n_modes": study.spec.settings.n_modes, "panels": None,
@@ -375,16 +396,29 @@ def check_optima(context: RunContext, optima: list[tuple[str, Case, dict]]) -> l
     return [path]
 
 
+def lowest_damping(outputs: dict, up_to: float) -> float | None:
+    """The lowest damping ratio of the oscillatory branches in a flutter case's V-g table
+    (``outputs["vg"]``) at its speeds up to ``up_to`` [m/s]; None without such rows."""
+    table = pd.DataFrame(outputs.get("vg") or {})
+    if not len(table):
+        return None
+    rows = table[(table.speed_mps <= up_to * (1.0 + 1e-9)) & (table.frequency_hz > 1e-3)]
+    return float(rows.damping_ratio.min()) if len(rows) else None
+
+
 def verified_runs(out: Path) -> dict[str, bool]:
     """Per checked run of ``sizing_mesh_convergence.csv`` in ``out``: whether its optimum
     meets its requirement at every checked point on every lattice and basis (a check that
-    finds no flutter below its top speed meets it)."""
+    finds no flutter below its top speed meets it), its damping margin too where the study
+    asks for one."""
     path = out / "sizing_mesh_convergence.csv"
     if not path.exists():
         return {}
     table = pd.read_csv(path)
     meshes = table[table.kind.isin(["refinement", "modes"])]
+    damped = meshes.get("meets_damping", pd.Series(None, index=meshes.index))
     return {str(run): not (rows.meets == False).any()   # noqa: E712 (bools and None)
+            and not (damped[rows.index] == False).any()   # noqa: E712
             for run, rows in meshes.groupby("run", sort=False)}
 
 
@@ -426,6 +460,12 @@ def sizing_mesh_lines(table: pd.DataFrame) -> list[str]:
                          f" (order {extrapolated.observed_order:.2g})")
             parts.append(text)
         failed = meshes[meshes.meets == False]   # noqa: E712 (a column of bools and None)
+        if "meets_damping" in meshes:
+            failed = pd.concat([failed, meshes[meshes.meets_damping == False]])  # noqa: E712
+            lowest = meshes.lowest_damping.min()
+            if pd.notna(lowest):
+                parts.append(f"lowest damping ratio up to V_D {lowest:.4g} (required "
+                             f"{meshes.required_damping.dropna().iloc[0]:.4g})")
         verdict = ("verified: meets the requirement on every lattice and basis" if failed.empty
                    else "NOT verified: misses it on " + ", ".join(sorted(
                        {f"x{r.refinement:g}" if r.kind == "refinement" else f"{r.n_modes} modes"
