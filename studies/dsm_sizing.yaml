@@ -28,10 +28,14 @@ analysis:
   kind: sizing
   dive_speed_mps: 12.0            # V_D; the nominal margin is the rule's 15 %
   # "a proper margin of stability at all speeds up to V_D": every branch's total damping ratio
-  # at least 0.008 at 12 speeds up to V_D (the model's structural damping is 0.01, so
-  # AC 25.629-1B's 0.015 is out of reach of any design; the baseline keeps 0.0097): a
-  # constraint of the initial-geometry runs, assessed on the deformed optimum
+  # at least 0.008 at 6 speeds up to V_D, 2 m/s apart (the model's structural damping is 0.01,
+  # so AC 25.629-1B's 0.015 is out of reach of any design; the baseline keeps 0.0097): a
+  # constraint of the initial-geometry runs, assessed on the deformed optimum, and verified
+  # on the optimum checks' 40-speed grids (V_D on them) on 32 modes and the refined lattices.
+  # Six speeds, not twelve: the initial-geometry drivers took 6.2 minutes with twelve, 4.7
+  # with six, the same optima and the same lowest damping at V_D
   damping_margin: 0.008
+  damping_speeds: 6
   alpha_deg: [-4.0, 0.0, 4.0]
   phi_st_deg: [-6.0, 0.0, 6.0]
   drivers: [slsqp, ipopt, scp]

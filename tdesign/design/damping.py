@@ -68,8 +68,9 @@ def damping_margin(reduced: ReducedStructure, cq: np.ndarray, cqdot: np.ndarray,
 
     The roots at every speed come from the eigenvalues alone; the eigenvectors, and the
     derivatives, only where a root's KS weight is above ``exp(-CUTOFF)`` of the largest: the
-    other terms of the gradient are below round-off (on the main job: one or two speeds of
-    twelve, a few roots of each)."""
+    other terms of the gradient are below round-off.  That saves most of the work where the
+    margin binds on a few branches; where every branch sits near the structural damping (the
+    main job's margin, which does not bind) nearly every root keeps its term."""
     m = reduced.size
     aero = QuasiSteady(cq, cqdot)
     states = [aero.state_matrix(reduced, float(speed), density) for speed in speeds]
