@@ -94,9 +94,9 @@ class _Stalled(Exception):
 
 class _Scaled:
     """The problem on scaled variables, recording every evaluation and the lightest design it
-    has seen that meets the buffered constraints (``best``: scaled (n,)); with ``stall``, raises :class:`_Stalled` after
-    that many new designs without a lighter feasible one, or after :data:`SETTLE` feasible
-    ones in a row whose masses agree to :data:`SETTLE_MASS`."""
+    has seen that meets the buffered constraints (``best``: scaled (n,)); with ``stall``,
+    raises :class:`_Stalled` after that many new designs without a lighter feasible one, or
+    after :data:`SETTLE` feasible ones in a row whose masses agree to :data:`SETTLE_MASS`."""
 
     def __init__(self, problem: SizingProblem, history: list, basis: int,
                  observer: Callable[[dict], None] | None, stall: int | None = None) -> None:

@@ -33,12 +33,12 @@ def sequential_convex(scaled, start: np.ndarray, low: np.ndarray, high: np.ndarr
                       memory: dict | None = None) -> tuple[np.ndarray, str]:
     """SCP on ``scaled`` (the drivers' scaled problem: objective, gradient, constraints,
     jacobian, hessian) within ``low``, ``high`` (n,), at most ``max_iterations`` steps, the
-    convergence test at ``10 tolerance``; from ``start``; ``warm``: ``start`` is a previous optimum, so the trust region
-    starts at a fifth of its cold size (a refresh moves the design by a per cent or so: a
-    cold radius spends its first trials on rejected steps); ``memory``: where the learned
-    curvature is kept from one pass to the next (the basis changes the constraints little,
-    their curvature less).  Measured on the main job: a cold run 107 designs -> 95, a
-    refresh 60 -> 41, the same optimum to 0.006 %."""
+    convergence test at ``10 tolerance``; from ``start``; ``warm``: ``start`` is a previous
+    optimum, so the trust region starts at a fifth of its cold size (a refresh moves the
+    design by a per cent or so: a cold radius spends its first trials on rejected steps);
+    ``memory``: where the learned curvature is kept from one pass to the next (the basis
+    changes the constraints little, their curvature less).  Measured on the main job: a cold
+    run 107 designs -> 95, a refresh 60 -> 41, the same optimum to 0.006 %."""
     import cvxpy as cp
 
     n = len(start)
