@@ -281,6 +281,30 @@ def test_a_driver_started_at_an_optimum_stays_there_at_a_fraction_of_a_cold_star
     assert np.linalg.norm(residual) <= 1e-2 * np.linalg.norm(scaled.gradient(u))
 
 
+def test_an_slsqp_pass_stops_once_its_feasible_designs_settle_and_only_on_buffered_ones():
+    """An SLSQP pass ends once 4 designs in a row meet the buffered constraints with masses
+    within 1e-5 of each other (a line search shrinking onto its iterate through round-off,
+    which SLSQP would repeat after a reset); a design inside the 1e-3 buffer neither counts
+    towards that nor becomes the design a stopped pass hands on."""
+    from tdesign.design.drivers import BUFFER, SETTLE, _Scaled, _Stalled
+
+    base = dsm_problem(targets=24.0, points=((4.0, 6.0),))
+    speed = base.evaluate(base.initial).speeds[0]
+    for margin, counted in ((5 * BUFFER, True), (0.5 * BUFFER, False)):
+        problem = dsm_problem(targets=speed / (1.0 + margin), points=((4.0, 6.0),))
+        scaled = _Scaled(problem, [], 0, None, stall=25)
+        u = scaled.scaled(problem.initial)
+        for k in range(SETTLE - 1):
+            scaled.evaluation(u * (1.0 + 1e-9 * k))     # new designs, the same mass to 1e-8
+        if counted:
+            with pytest.raises(_Stalled, match="4 feasible designs in a row"):
+                scaled.evaluation(u * (1.0 + 1e-9 * SETTLE))
+            assert scaled.best is not None
+        else:
+            scaled.evaluation(u * (1.0 + 1e-9 * SETTLE))        # inside the buffer: goes on
+            assert scaled.best is None
+
+
 # ------------------------------------------------------------------ sizing studies
 
 from tdesign.cli import main  # noqa: E402
