@@ -213,12 +213,12 @@ def test_the_damping_margin_is_verified_on_more_modes_and_assessed_on_the_deform
     """A damping margin is a constraint of the initial-geometry runs and verified by their
     optimum checks (the lowest damping ratio of each check's V-g table up to V_D, V_D on its
     grid); on the deformed geometry it is assessed on the optimum (the static equilibrium at
-    every grid speed).  Here both runs are caught: the initial optimum keeps 0.009 on its
-    sizing model (8 modes) but its critical branch is damped only 0.006 at V_D on 10 modes
-    (its flutter speed 2 % lower there), and the deformed run, sized to the critical speed
-    alone from it, ends with that branch barely damped at V_D; each is not_verified -- never
-    silently feasible --, and ``tdesign flutter`` on the optimum models finds the same lowest
-    damping ratios."""
+    every grid speed) and verified by its checks (every grid speed's equilibrium up to V_D).
+    Here both runs are caught: the initial optimum keeps 0.009 on its sizing model (8 modes)
+    but its critical branch is damped only 0.006 at V_D on 10 modes (its flutter speed 2 %
+    lower there), and the deformed run, sized to the critical speed alone from it, ends with
+    that branch barely damped at V_D; each is not_verified -- never silently feasible --, and
+    ``tdesign flutter`` on the optimum models finds the same lowest damping ratios."""
     import pandas as pd
 
     from test_sizing import VARIABLES, sizing_study
@@ -248,27 +248,33 @@ def test_the_damping_margin_is_verified_on_more_modes_and_assessed_on_the_deform
     vg = pd.read_csv(table / "vg.csv")
     assert vg[vg.frequency_hz > 1e-3].damping_ratio.min() == pytest.approx(assessed.optimum,
                                                                           rel=1e-5)
-    # the initial optimum's checks: every critical speed meets 17.5 m/s, the damping margin
-    # holds on its own 8 modes and not on 10 (a deformed check strides over well-damped
-    # speeds, so its table need not hold V_D: the assessment stands for it)
+    # the checks: every critical speed meets 17.5 m/s; the initial optimum keeps the damping
+    # margin on its own 8 modes and not on 10, the deformed one on neither (its checks solve
+    # every grid speed's equilibrium up to V_D, stride above)
     checks = pd.read_csv(out / "sizing_mesh_convergence.csv")
     checks = checks[checks.kind.isin(["refinement", "modes"])].set_index(["run", "kind"])
     assert checks.meets.all()
     assert checks.loc[("slsqp_initial", "refinement"), "meets_damping"]
     assert not checks.loc[("slsqp_initial", "modes"), "meets_damping"]
     assert checks.loc[("slsqp_initial", "modes"), "lowest_damping"] < 0.009
-    assert checks.loc["slsqp_deformed"].lowest_damping.isna().all()
-    for modes, kind in ((8, "refinement"), (10, "modes")):
-        top = 17.5 * 40 / math.floor(40 * 17.5 / (1.5 * 17.5))       # V_D on the grid
-        table = tmp_path / f"check_vg_{modes}"
-        assert main(["flutter", str(out / "optimum_models" / "slsqp_initial.yaml"),
-                     "--alpha-deg", "4", "--phi-st-deg", "6", "--modes", str(modes),
-                     "--speed-max", str(top), "--speeds", "40", "--out", str(table)]) == 0
-        vg = pd.read_csv(table / "vg.csv")
-        assert np.isclose(vg.speed_mps, 17.5).any()
-        vg = vg[(vg.frequency_hz > 1e-3) & (vg.speed_mps <= 17.5 * (1 + 1e-9))]
-        assert checks.loc[("slsqp_initial", kind), "lowest_damping"] == pytest.approx(
-            vg.damping_ratio.min(), rel=1e-6)
+    assert not checks.loc["slsqp_deformed"].meets_damping.any()
+    top = 17.5 * 40 / math.floor(40 * 17.5 / (1.5 * 17.5))       # V_D on the grid
+    for run, extra in (("slsqp_initial", []), ("slsqp_deformed", ["--deformed", "--dense-to",
+                                                                  "17.5"])):
+        for modes, kind in ((8, "refinement"), (10, "modes")):
+            table = tmp_path / f"check_vg_{run}_{modes}"
+            assert main(["flutter", str(out / "optimum_models" / f"{run}.yaml"),
+                         "--alpha-deg", "4", "--phi-st-deg", "6", "--modes", str(modes),
+                         "--speed-max", str(top), "--speeds", "40", "--out", str(table),
+                         *extra]) == 0
+            vg = pd.read_csv(table / "vg.csv")
+            assert np.isclose(vg.speed_mps, 17.5).any()
+            below = vg[vg.speed_mps <= 17.5 * (1 + 1e-9)]
+            assert below.speed_mps.nunique() == 40 * 17.5 / top       # every grid speed
+            below = below[below.frequency_hz > 1e-3]
+            # abs: a deformed equilibrium's iteration tolerance, on a ratio near zero
+            assert checks.loc[(run, kind), "lowest_damping"] == pytest.approx(
+                below.damping_ratio.min(), rel=1e-6, abs=1e-8)
     assert "lowest damping ratio up to V_D" in (out / "report.md").read_text()
 
 

@@ -54,6 +54,8 @@ class FlutterSettings:
         every branch is well damped and stops at the first grid speed past the crossing (the
         same critical point, a fraction of the static solves, no divergence looked for above
         it).  The initial geometry always sweeps the whole grid (its divergence is exact).
+    dense_to : on the deformed geometry, solve every grid speed below this one [m/s] and
+        stride above it only: the V-g table a damping margin up to V_D is read from.
     """
 
     speed_max: float = 60.0
@@ -69,6 +71,7 @@ class FlutterSettings:
     aerodynamics: str = "quasi_steady"
     unsteady: UnsteadySettings = UnsteadySettings()
     full_sweep: bool = False
+    dense_to: float | None = None
 
     def __post_init__(self) -> None:
         checks = (("speed_max", self.speed_max > 0), ("n_speeds", self.n_speeds >= 2),
@@ -84,6 +87,9 @@ class FlutterSettings:
             raise InputError("expected 0 < speed_min < speed_max", field="speed_min")
         if self.symmetry not in SYMMETRIES:
             raise InputError(f"expected one of {', '.join(SYMMETRIES)}", field="symmetry")
+        if self.dense_to is not None and not self.dense_to > 0:
+            raise InputError(f"invalid value {self.dense_to!r}: expected a speed > 0",
+                             field="dense_to")
 
     def speeds(self) -> np.ndarray:
         low = self.speed_min if self.speed_min is not None else self.speed_max / self.n_speeds
@@ -164,7 +170,8 @@ def flutter_analysis(model: AeroelasticModel, condition: FlightCondition,
                                            static_solves=lambda: len(solved),
                                            past_crossing=settings.full_sweep,
                                            stride=1 if settings.full_sweep else DEFORMED_STRIDE,
-                                           crossing_at=crossing_at))
+                                           crossing_at=crossing_at,
+                                           dense_to=settings.dense_to))
     at_flutter = solved.get(result.flutter_speed) if result.flutter_speed else None
     iterations = at_flutter.iterations if at_flutter is not None else None
     return replace(result, extra={**extra, "iterations": iterations})

@@ -241,8 +241,8 @@ def flutter_search(omega: np.ndarray, zeta: np.ndarray | float, aero_at: AeroAt,
                    tolerance: float = 1e-4, minimum_frequency_hz: float = 1e-3,
                    static_solves: Callable[[], int] | None = None,
                    past_crossing: bool = True, stride: int = 1,
-                   crossing_at: Callable[[float, complex], float] | None = None
-                   ) -> FlutterResult:
+                   crossing_at: Callable[[float, complex], float] | None = None,
+                   dense_to: float | None = None) -> FlutterResult:
     """Sweep ``speeds`` (increasing, > 0), track the roots, find and refine the first crossing.
 
     Parameters
@@ -271,6 +271,8 @@ def flutter_search(omega: np.ndarray, zeta: np.ndarray | float, aero_at: AeroAt,
         matched point ``V(u) = u`` found by secant steps
         (:func:`.sweep_steps.matched_crossing`), a static solve or two past the bracket's,
         instead of Brent's on the damping.
+    dense_to : with ``stride``, visit every grid speed below this one [m/s] (a damping
+        margin's V-g table up to V_D: a stride would skip speeds it is read at).
     """
     omega = np.asarray(omega, dtype=float)
     n = len(omega)
@@ -342,7 +344,8 @@ def flutter_search(omega: np.ndarray, zeta: np.ndarray | float, aero_at: AeroAt,
                          "real_per_s": values[k].real, "damping_ratio": ratios[k]})
         if not past_crossing and _unstable(values):
             break
-        step = 1 if index < fine_until else next_step(ratios, last, stride)
+        dense = index < fine_until or (dense_to is not None and speed < dense_to * (1 - 1e-9))
+        step = 1 if dense else next_step(ratios, last, stride)
         last = (index, ratios, step)
         index = len(speeds) if index == len(speeds) - 1 else min(index + step, len(speeds) - 1)
 

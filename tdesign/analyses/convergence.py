@@ -260,7 +260,8 @@ def optimum_checks(context: RunContext, case: Case, outputs: dict) -> list[tuple
     top = analysis.speed_max_mps or 1.5 * outputs["required_speed_mps"]
     count = max(analysis.n_speeds, 40)
     dive = getattr(analysis, "target_speed_mps", None)
-    if getattr(analysis, "damping_margin", None) is not None and dive is not None:
+    damped = getattr(analysis, "damping_margin", None) is not None and dive is not None
+    if damped:
         # V_D on the grid (its top raised to the next multiple): the damping margin is
         # verified on the V-g table up to V_D, where the critical branch is least damped
         top = dive * count / max(math.floor(count * dive / top), 1)
@@ -273,6 +274,10 @@ def optimum_checks(context: RunContext, case: Case, outputs: dict) -> list[tuple
         data = apply_overrides(study.model_data, {**outputs["overrides"],
                                                   **point.get("case_changes", {})})
         required = point.get("required_speed_mps", outputs["required_speed_mps"])
+        # a deformed sweep strides over well-damped speeds (each costs an equilibrium): where
+        # the margin is verified (the nominal configuration), every grid speed up to V_D
+        nominal = point.get("case", "nominal") == "nominal"
+        dense = {"dense_sweep_to_mps": dive} if damped and nominal else {}
         parameters = {"alpha_deg": point["alpha_deg"], "beta_deg": 0.0,
                       "phi_st_deg": point["phi_st_deg"], "geometry": outputs["geometry"],
                       "linearization": analysis.linearization, "deflections_deg": {}}
@@ -290,7 +295,8 @@ def optimum_checks(context: RunContext, case: Case, outputs: dict) -> list[tuple
                              f"{case.key}:optimum:modes={modes}{suffix}"))
         planned.append((where, [(kind, refinement, {
             "model_data": data, "model_path": study.model_path, "kind": "flutter",
-            "parameters": parameters, "overrides": {}, "settings": {**settings, **change},
+            "parameters": parameters, "overrides": {},
+            "settings": {**settings, **dense, **change},
             "index": case.index, "model_hash": study.model_hash, "checkpoint": None,
             "key": hashlib.sha256(tag.encode()).hexdigest()[:32]})
             for kind, refinement, change, tag in lattices]))
@@ -350,11 +356,9 @@ def check_optima(context: RunContext, optima: list[tuple[str, Case, dict]]) -> l
     planned = [({"run": run, **where}, runs) for run, case, outputs in optima
                for where, runs in optimum_checks(context, case, outputs)]
     checks = iter(_run(context, [payload for _, runs in planned for *_, payload in runs]))
-    # a sizing's damping margin, verified on each initial-geometry check of a nominal point
-    # too: the lowest damping ratio of the check's V-g table up to V_D (the whole grid, V_D
-    # on it).  A deformed check strides over the well-damped speeds (each costs an
-    # equilibrium), so its table does not hold V_D: the deformed optimum's margin is the
-    # assessment of its run (every grid speed's equilibrium)
+    # a sizing's damping margin, verified on each check of a nominal point too: the lowest
+    # damping ratio of the check's V-g table up to V_D (every grid speed up to V_D, V_D on
+    # the grid; a deformed check strides above it only)
     analysis = study.spec.analysis
     damping = getattr(analysis, "damping_margin", None)
     dive = getattr(analysis, "target_speed_mps", None)
@@ -375,8 +379,7 @@ def check_optima(context: RunContext, optima: list[tuple[str, Case, dict]]) -> l
                          "meets": None if speed is None else bool(speed >= required),
                          "status": check["status"], "observed_order": None})
             if damping is not None and dive is not None and \
-                    where.get("case", "nominal") == "nominal" and \
-                    payload["parameters"]["geometry"] == "initial":
+                    where.get("case", "nominal") == "nominal":
                 lowest = lowest_damping(check.get("outputs") or {}, dive)
                 rows[-1].update({"required_damping": damping, "lowest_damping": lowest,
                                  "meets_damping": None if lowest is None

@@ -112,7 +112,8 @@ def flutter_settings(settings: dict, linearization: str, deformed: bool) -> Flut
         tolerance=settings["tolerance"], symmetry=settings.get("symmetry", "all"),
         aerodynamics=settings.get("aerodynamics", "quasi_steady"),
         unsteady=UnsteadySpec(**settings.get("unsteady", {})).settings(),
-        full_sweep=settings.get("full_sweep", False))
+        full_sweep=settings.get("full_sweep", False),
+        dense_to=settings.get("dense_sweep_to_mps"))
 
 
 def analyse(model: AeroelasticModel, condition: FlightCondition, phi_st: float,

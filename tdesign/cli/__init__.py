@@ -113,7 +113,7 @@ def _cmd_flutter(args: argparse.Namespace) -> int:
                                linearization=args.linearization, deformed=args.deformed,
                                symmetry=args.symmetry, aerodynamics=args.aerodynamics,
                                unsteady=UnsteadySettings(**unsteady_values(args)),
-                               full_sweep=args.full_sweep)
+                               full_sweep=args.full_sweep, dense_to=args.dense_to)
     result = analyse(model, condition, math.radians(args.phi_st_deg), settings)
     output = result.to_dict()
     output.update({"alpha_deg": args.alpha_deg, "beta_deg": args.beta_deg,
@@ -331,6 +331,9 @@ def build_parser() -> argparse.ArgumentParser:
                          help="with --deformed: the equilibria of the whole speed grid, for the "
                          "V-g table and a divergence above flutter (default: stride where "
                          "damped, stop one grid speed past the first crossing)")
+    flutter.add_argument("--dense-to", type=positive, default=None, metavar="V",
+                         help="with --deformed: every grid speed's equilibrium below V m/s, "
+                         "strided above (a damping margin's V-g table up to V_D)")
     flutter.add_argument("--linearization", choices=LINEARIZATION_CHOICES, default="full",
                          help="full (eq. 12, default), classical, corrected or exact")
     flutter.add_argument("--speed-max", type=positive, default=settings["speed_max_mps"],

@@ -80,6 +80,9 @@ class SettingsSpec(Strict):
     full_sweep: bool = Field(False, description="deformed geometry: solve the whole speed "
                              "grid for the V-g table and a divergence above flutter (default: "
                              "stride where damped, stop one grid speed past the crossing)")
+    dense_sweep_to_mps: PositiveNumber | None = Field(
+        None, description="deformed geometry: solve every grid speed below this one and "
+        "stride above it only (the V-g table of a damping margin up to V_D)")
 
     @model_validator(mode="after")
     def _range(self) -> "SettingsSpec":
