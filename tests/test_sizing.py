@@ -487,10 +487,14 @@ def test_sizing_optimum_is_checked_on_refined_lattices(tmp_path):
         assert own.flutter_speed_mps == pytest.approx(own.sizing_speed_mps, rel=2e-3)
         assert own.flutter_speed_mps >= 22.0 * 1.05 * (1 - 2e-3)
         assert meshes.panels.is_monotonic_increasing
-    # every active point of the optimum is checked
-    assert len(table[table.kind == "richardson"]) == max(len(active), 1)
+    # every active point of the optimum is checked, every point with less than 2 % of margin
+    # (where the requirement could fail on the refined model) and the critical one
+    margin = constraints.optimum_speed_mps / constraints.required_speed_mps
+    near = constraints.active | (margin <= 1.02) | (margin == margin.min())
+    assert len(table[table.kind == "richardson"]) == near.sum() >= max(len(active), 1)
     report = (out / "report.md").read_text()
-    assert "mesh convergence of the slsqp_initial optimum at its active points" in report
+    assert ("mesh convergence of the slsqp_initial optimum where its requirements bind or "
+            "could") in report
     # a second run computes nothing
     assert main(["run", str(path), "--out", str(out)]) == 0
 
@@ -649,15 +653,22 @@ def test_a_failure_case_is_part_of_the_envelope_and_costs_mass(tmp_path):
                                                 rel=1e-9)
     assert failed.optimum == pytest.approx(constraints[constraints.case == failed.case]
                                            .optimum_speed_mps.min())
-    # the independent check: each active point's model is the optimum with the case's change
+    # the independent check: each active point's model is the optimum with the case's change;
+    # the nominal requirement, which does not bind, is checked at its critical point
     checks = pd.read_csv(tmp_path / "with" / "sizing_mesh_convergence.csv")
     checks = checks[(checks.kind == "refinement") & (checks.refinement == 1.0)
                     & (checks.run == "slsqp_initial")]
-    assert set(checks.case) == {"elevator actuator residual"} and len(checks) == len(active)
+    assert set(checks.case) == {"elevator actuator residual", "nominal"}
+    failed = checks[checks.case == "elevator actuator residual"]
+    assert len(failed) == len(active)
+    nominal = constraints[constraints.case == "nominal"]
+    critical = nominal.loc[nominal.optimum_speed_mps.idxmin()]
+    assert checks[checks.case == "nominal"].alpha_deg.tolist() == [critical.alpha_deg]
     for row in checks.itertuples():
-        assert row.required_speed_mps == pytest.approx(22.0)
+        required = 22.0 if row.case == "elevator actuator residual" else 23.1
+        assert row.required_speed_mps == pytest.approx(required)
         assert row.flutter_speed_mps == pytest.approx(row.sizing_speed_mps, rel=2e-3)
-        assert row.meets or row.flutter_speed_mps >= 22.0 * (1 - 2e-3)
+        assert row.meets or row.flutter_speed_mps >= required * (1 - 2e-3)
     # the report names the case and its requirement at each checked point
     report = (tmp_path / "with" / "report.md").read_text()
     assert "elevator actuator residual (required 22 m/s), alpha" in report

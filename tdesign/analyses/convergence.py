@@ -3,9 +3,9 @@
 After the cases of a flutter, envelope or sweep study have run, the case with the lowest
 flutter speed is run again on a larger modal basis (``outputs.convergence_modes``) and on
 refined lattices and other vortex cores (``outputs.convergence_mesh``); the optima of a sizing
-or Pareto study are run at their active points on the same lattices and basis.  Each re-run is
-a case of the results store (its key adds what changed), so an interrupted study does not redo
-it.  The mesh check fits ``V(h) = V_inf + C h^p`` (``h ~ 1 / refinement``) through its three
+or Pareto study are run where each requirement binds or could on the same lattices and basis.
+Each re-run is a case of the results store (its key adds what changed), so an interrupted
+study does not redo it.  The mesh check fits ``V(h) = V_inf + C h^p`` (``h ~ 1 / refinement``) through its three
 finest refinements: Richardson's estimate of the converged speed with the observed order ``p``.
 """
 
@@ -237,11 +237,30 @@ def mesh_convergence_lines(table: pd.DataFrame) -> list[str]:
     return lines
 
 
+# a point with less margin than this on the sizing model is checked too: the sizing model's
+# error (0.5-0.8 % measured on the calibrated T-tail) could take it below its requirement
+CHECK_BAND = 0.02
+
+
+def checked_points(points: list[dict], margin) -> list[dict]:
+    """The envelope points of an optimum (``points``, each with its ``case``; ``margin``:
+    point -> its critical speed over its requirement) that its checks re-analyse: the points
+    whose constraint binds, every point with less than :data:`CHECK_BAND` of margin, and per
+    requirement (the nominal configuration, each failure case) its critical point, so that
+    every requirement is verified where it binds or could."""
+    least = {}
+    for point in points:
+        case = point.get("case", "nominal")
+        least[case] = min(least.get(case, math.inf), margin(point))
+    return [p for p in points if p.get("active") or margin(p) <= 1.0 + CHECK_BAND
+            or margin(p) == least[p.get("case", "nominal")]]
+
+
 def optimum_checks(context: RunContext, case: Case, outputs: dict) -> list[tuple[dict, list]]:
-    """The checks of one optimum (``outputs`` of its sizing run ``case``): per active
-    envelope point (the critical point if none binds), its columns of
-    ``sizing_mesh_convergence.csv`` and the flutter payloads ``[(kind, refinement, payload)]``
-    on each refinement of ``outputs.convergence_mesh`` and, with
+    """The checks of one optimum (``outputs`` of its sizing run ``case``): per checked
+    envelope point (:func:`checked_points`: where each requirement binds or could), its
+    columns of ``sizing_mesh_convergence.csv`` and the flutter payloads ``[(kind,
+    refinement, payload)]`` on each refinement of ``outputs.convergence_mesh`` and, with
     ``outputs.convergence_modes``, on that many modes (none if neither is asked for)."""
     study = context.study
     spec = study.spec.outputs.convergence_mesh
@@ -256,7 +275,7 @@ def optimum_checks(context: RunContext, case: Case, outputs: dict) -> list[tuple
                                               outputs["required_speed_mps"])
 
     critical = min(outputs["points"], key=margin)
-    checked = [p for p in outputs["points"] if p.get("active")] or [critical]
+    checked = checked_points(outputs["points"], margin)
     top = analysis.speed_max_mps or 1.5 * outputs["required_speed_mps"]
     count = max(analysis.n_speeds, 40)
     dive = getattr(analysis, "target_speed_mps", None)
@@ -344,11 +363,11 @@ def requirement_corrections(context: RunContext, case: Case, outputs: dict,
 
 def check_optima(context: RunContext, optima: list[tuple[str, Case, dict]]) -> list[Path]:
     """Every optimum ``(label, case, outputs)`` of a sizing study (each run) or a Pareto study
-    (the run of each front point) at its active envelope points (those whose constraint
-    binds; the critical point if none does), through the flutter analysis on each refinement
-    of ``outputs.convergence_mesh`` and, with ``outputs.convergence_modes``, on that many
-    modes: an optimum counts only if it still clears its requirement on a refined model, where
-    another active point may become the critical one.  Writes ``sizing_mesh_convergence.csv``:
+    (the run of each front point) at its :func:`checked_points` (per requirement, where it
+    binds or could), through the flutter analysis on each refinement of
+    ``outputs.convergence_mesh`` and, with ``outputs.convergence_modes``, on that many modes:
+    an optimum counts only if it still clears its requirements on a refined model, where
+    another point may become the critical one.  Writes ``sizing_mesh_convergence.csv``:
     one row per optimum, point and lattice (``kind`` refinement, or modes), then a
     ``richardson`` row per optimum and point, with the margin on each.  Checks already run
     (handed on as each run finished) are taken from the store."""
@@ -434,7 +453,7 @@ def report_optima(page: ReportPage) -> None:
 
 
 def sizing_mesh_lines(table: pd.DataFrame) -> list[str]:
-    """One report line per sizing run: its optimum at each active point on every lattice, and
+    """One report line per sizing run: its optimum at each checked point on every lattice, and
     whether it meets the requirement on all of them (verified) or not."""
     lines = []
     for run, rows in table.groupby("run", sort=False):
@@ -473,7 +492,7 @@ def sizing_mesh_lines(table: pd.DataFrame) -> list[str]:
                    else "NOT verified: misses it on " + ", ".join(sorted(
                        {f"x{r.refinement:g}" if r.kind == "refinement" else f"{r.n_modes} modes"
                         for r in failed.itertuples()})))
-        lines.append(f"mesh convergence of the {run} optimum at its active points"
-                     + ("" if cases else f" (required {required:.4g} m/s)") + ": "
+        lines.append(f"mesh convergence of the {run} optimum where its requirements bind or "
+                     "could" + ("" if cases else f" (required {required:.4g} m/s)") + ": "
                      + "; ".join(parts) + f" -- {verdict}")
     return lines

@@ -238,9 +238,9 @@ class Sizing(AnalysisKind):
     def finish(self, context: RunContext, cases: list[Case], table: pd.DataFrame
                ) -> list[Path]:
         records = [context.finished[c.key] for c in cases]
-        # the optima: each at its active points on refined lattices and a larger basis (a
-        # run without a failure case too, so that what a case costs is the difference of two
-        # verified designs); a feasible run whose optimum misses there is not_verified
+        # the optima: each where its requirements bind or could, on refined lattices and a
+        # larger basis (a run without a failure case too, so that what a case costs is the
+        # difference of two verified designs); a feasible run whose optimum misses there is not_verified
         optima = [(run_name(o), c, o) for c, r in zip(cases, records)
                   if (o := r.get("outputs") or {}).get("points")]
         checks = convergence.check_optima(context, optima)
