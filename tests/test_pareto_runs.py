@@ -74,4 +74,7 @@ def test_a_front_against_v_d_carries_the_failure_case_and_every_point_is_verifie
     checks = pd.read_csv(out / "sizing_mesh_convergence.csv")
     meshes = checks[checks.kind != "richardson"]
     assert set(meshes.run) == {"dive_speed_0", "dive_speed_1"}
+    # every requirement verified: the failure case too, at its critical point at least
+    for _, rows in meshes.groupby("run"):
+        assert set(rows.case) == {"nominal", "rudder actuator residual"}
     assert (meshes.meets != False).all()                  # noqa: E712 (bools and None)

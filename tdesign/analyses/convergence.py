@@ -5,8 +5,9 @@ flutter speed is run again on a larger modal basis (``outputs.convergence_modes`
 refined lattices and other vortex cores (``outputs.convergence_mesh``); the optima of a sizing
 or Pareto study are run where each requirement binds or could on the same lattices and basis.
 Each re-run is a case of the results store (its key adds what changed), so an interrupted
-study does not redo it.  The mesh check fits ``V(h) = V_inf + C h^p`` (``h ~ 1 / refinement``) through its three
-finest refinements: Richardson's estimate of the converged speed with the observed order ``p``.
+study does not redo it.  The mesh check fits ``V(h) = V_inf + C h^p`` (``h ~ 1 /
+refinement``) through its three finest refinements: Richardson's estimate of the converged
+speed with the observed order ``p``.
 """
 
 from __future__ import annotations

@@ -240,7 +240,8 @@ class Sizing(AnalysisKind):
         records = [context.finished[c.key] for c in cases]
         # the optima: each where its requirements bind or could, on refined lattices and a
         # larger basis (a run without a failure case too, so that what a case costs is the
-        # difference of two verified designs); a feasible run whose optimum misses there is not_verified
+        # difference of two verified designs); a feasible run whose optimum misses there is
+        # not_verified
         optima = [(run_name(o), c, o) for c, r in zip(cases, records)
                   if (o := r.get("outputs") or {}).get("points")]
         checks = convergence.check_optima(context, optima)
