@@ -269,6 +269,8 @@ BAD_STUDIES = {
     "speed range": ({"analysis": ENVELOPE, "settings": {"speed_max_mps": 10.0,
                                                         "speed_min_mps": 20.0}}, "settings"),
     "zero modes": ({"analysis": ENVELOPE, "settings": {"n_modes": 0}}, "settings.n_modes"),
+    "dense sweep to a negative speed": ({"analysis": ENVELOPE, "settings": {
+        "dense_sweep_to_mps": -12.0}}, "settings.dense_sweep_to_mps"),
     "bad geometry word": ({"analysis": {**ENVELOPE, "geometry": ["bent"]}},
                           "analysis.geometry[0]"),
     "unsafe tag": ("name: !!python/object/apply:os.system ['echo hacked']\n", None),
