@@ -172,8 +172,13 @@ class Sizing(AnalysisKind):
             runs.append({"driver": driver, "geometry": "deformed", "sizing": dump,
                          "start_from": source})
         if spec.case_costs:
+            # from the first optimum of the run with the case: the sizing without it is that
+            # problem relaxed, so its optimum is a feasible start there, and what the case
+            # costs is what relaxing it saves from the same design (half the designs of a
+            # cold start, and never a different basin's mass)
             runs += [{"driver": spec.drivers[0], "geometry": "initial", "sizing": dump,
-                      "without_case": failure.name} for failure in spec.failure_cases]
+                      "without_case": failure.name, "start_from": spec.drivers[0]}
+                     for failure in spec.failure_cases]
         return [make_case(study, index, "sizing", run) for index, run in enumerate(runs)]
 
     def work(self, parameters: dict, settings: dict) -> float:
@@ -198,7 +203,8 @@ class Sizing(AnalysisKind):
         return warm_start(payload, record)
 
     def run(self, context: RunContext, cases: list[Case]) -> list[Case]:
-        # a deformed-geometry run starts from an initial-geometry optimum
+        # a deformed-geometry run starts from an initial-geometry optimum, a run without a
+        # failure case from the one with it
         initial = {c.parameters["driver"]: c.key for c in cases
                    if c.parameters["geometry"] == "initial"
                    and not c.parameters.get("without_case")}
