@@ -636,6 +636,8 @@ def test_a_failure_case_is_part_of_the_envelope_and_costs_mass(tmp_path):
     assert list(table.index) == ["slsqp_initial",
                                  "slsqp_initial_without_elevator actuator residual"]
     runs = {"with": table.iloc[0], "without": table.iloc[1]}
+    # the run without the case is the same problem relaxed: it starts from the run with it
+    assert runs["without"].started_from == "slsqp_initial"
     constraints = pd.read_csv(tmp_path / "with" / "sizing_constraints.csv")
     constraints = constraints[constraints.run == "slsqp_initial"]
     assert list(constraints.case) == ["nominal"] * 2 + ["elevator actuator residual"] * 2
