@@ -57,3 +57,9 @@ class GeometryError(InputError):
 
 class StructureError(InputError):
     """Inconsistent structural model (unknown node, zero-length hinge axis, mechanism, ...)."""
+
+
+class AnalysisError(TdesignError):
+    """An analysis that cannot give a trustworthy answer for its inputs (a crossing outside
+    the reduced-frequency table it could build, a state-space model whose critical speed is
+    not a speed): one line for the user, never a number in a table."""

@@ -300,7 +300,7 @@ def test_flutter_command_with_unsteady_aerodynamics(capsys, tmp_path):
 
 
 @pytest.mark.parametrize("options, expected", [
-    (["--mach", "1"], "--mach: expected a Mach number in [0, 1)"),
+    (["--mach", "1"], "--mach: expected a subsonic Mach number in [0, 1)"),
     (["--reduced-frequency-max", "0"], "--reduced-frequency-max: expected a reduced frequency"),
     (["--reduced-frequencies", "3"], "--reduced-frequencies: expected a table size"),
     (["--rfa-lags", "0", "--rfa-tolerance", "0.0001"], "raise rfa_lags"),
@@ -517,3 +517,56 @@ def test_gaf_command_prints_the_unsteady_table(capsys):
     assert np.abs(np.array(table["Q_imag"][-1])).max() > 0.0
     assert np.linalg.norm(q0 - increment - cq_classical) <= 0.015 * np.linalg.norm(cq_classical)
     assert table["rfa_fit_error"] < 0.02
+
+
+def test_the_steady_corrected_forces_equal_the_vortex_lattice_at_zero_frequency():
+    """Issue 29: the doublet lattice's boxes lie in planes through the flow, so at phi_st 12
+    deg its Q_DLM(0) misses the vortex lattice's classical Cq by 31 % on the 19 antisymmetric
+    modes; the steady correction makes Q(0) the vortex lattice's (whole block, every
+    linearisation) and keeps the doublet lattice's frequency dependence."""
+    model = load_model(REFERENCE).aeroelastic().with_setting(math.radians(12.0))
+    assembly = assemble(model.structure)
+    modes = modal_analysis(assembly, 32)
+    kept = [i for i, label in enumerate(modes.labels) if label.symmetry.startswith("anti")]
+    shapes = modes.shapes[:, kept]
+    condition = condition_from_degrees(4.0)
+    kappa = np.array([0.0, 0.5, 1.0, 2.0])
+    base = linearisation_base(model, condition, "full", assembly)
+    q_dlm = doublet_lattice_forces(base, assembly, shapes, kappa)
+    cq_c, _ = linearisation_base(model, condition, "classical", assembly).linearise(shapes)
+    assert np.linalg.norm(q_dlm[0].real - cq_c) > 0.25 * np.linalg.norm(cq_c)
+    for linearization in ("classical", "full"):
+        forces = unsteady_forces(model, condition, linearization, assembly, shapes, kappa)
+        cq, _ = linearisation_base(model, condition, linearization,
+                                   assembly).linearise(shapes)
+        assert np.linalg.norm(forces.matrices[0] - cq) <= 1e-12 * np.linalg.norm(cq)
+        if linearization == "classical":
+            assert np.allclose(forces.matrices - forces.matrices[0],
+                               q_dlm - q_dlm[0], rtol=0, atol=1e-12 * np.abs(q_dlm).max())
+
+
+@pytest.mark.parametrize("alpha, phi_st, apart", [(4.0, 6.0, 0.005), (0.0, 12.0, 0.01)])
+def test_zero_structural_damping_no_longer_hides_the_flutter(alpha, phi_st, apart, capsys):
+    """The issue's commands: at zeta = 0 a 25 Hz stabilizer in-plane branch is unstable from
+    zero speed (negative aerodynamic damping); it is named and set aside, and both engines
+    give the fin flutter that zeta = 0.001 gives (before: p-k "no flutter up to 60 m/s", the
+    quasi-steady sweep "flutter at 0.001 m/s").  The 0.001 of damping moves the speed by
+    0.4-0.5 % at alpha 4 / phi_st 6 and 0.6-0.9 % at alpha 0 / phi_st 12 (a flat damping
+    curve), hence the bounds; no crossing lies outside the Q(k) table."""
+    from tdesign.cli import main
+
+    speeds = {}
+    for aerodynamics in ("quasi_steady", "unsteady"):
+        for zeta in ("0", "0.001"):
+            assert main(["flutter", REFERENCE, "--alpha-deg", str(alpha), "--phi-st-deg",
+                         str(phi_st), "--symmetry", "antisymmetric", "--modes", "32",
+                         "--damping", zeta, "--aerodynamics", aerodynamics, "--json"]) == 0
+            import json
+            result = json.loads(capsys.readouterr().out)
+            assert "torsion of fin" in result["critical_mode"]
+            assert (len(result["unstable_from_zero"]) == 1) == (zeta == "0")
+            if aerodynamics == "unsteady":
+                assert not result["outside_table"]
+            speeds[aerodynamics, zeta] = result["flutter_speed_mps"]
+        low, high = speeds[aerodynamics, "0"], speeds[aerodynamics, "0.001"]
+        assert low < high <= (1 + apart) * low

@@ -174,12 +174,12 @@ def steady_lattice(geometry: Geometry, condition: FlightCondition,
     """
     mesh = mesh_geometry(geometry)
     twins = reference_twins(geometry)
-    plain = build_lattice(mesh, condition.freestream, core_fraction, twins)
+    plain = build_lattice(mesh, condition.freestream, core_fraction, twins, condition.mach)
     check_clearance(plain)
     if not any(condition.deflections.values()):
         return plain
     return build_lattice(mesh.deflected(condition.deflections), condition.freestream,
-                         core_fraction, twins)
+                         core_fraction, twins, condition.mach)
 
 
 def steady_analysis(geometry: Geometry, condition: FlightCondition,

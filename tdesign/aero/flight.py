@@ -24,6 +24,9 @@ class FlightCondition:
     alpha : angle of attack [rad].
     beta : sideslip angle [rad].
     deflections : control deflection [rad] by control or family name.
+    mach : freestream Mach number, 0 <= M < 1 (Prandtl-Glauert / Goethert in the vortex
+        lattice, the doublet lattice's kernel Mach); linear subsonic theory, trustworthy to
+        about M 0.85 on thin surfaces (transonic effects beyond are outside it).
     """
 
     speed: float = 1.0
@@ -31,8 +34,13 @@ class FlightCondition:
     alpha: float = 0.0
     beta: float = 0.0
     deflections: Mapping[str, float] = field(default_factory=dict)
+    mach: float = 0.0
 
     def __post_init__(self) -> None:
+        if not (isinstance(self.mach, (int, float)) and math.isfinite(self.mach)
+                and 0.0 <= self.mach < 1.0):
+            raise InputError(f"expected a subsonic Mach number 0 <= M < 1 (got {self.mach!r})",
+                             field="mach")
         for name in ("speed", "density"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0.0):
@@ -86,7 +94,9 @@ def wind_axes(alpha: float, beta: float) -> np.ndarray:
 
 def condition_from_degrees(alpha_deg: float, beta_deg: float = 0.0,
                            deflections_deg: dict | None = None, speed: float = 1.0,
-                           density: float = SEA_LEVEL_DENSITY) -> FlightCondition:
+                           density: float = SEA_LEVEL_DENSITY,
+                           mach: float = 0.0) -> FlightCondition:
     """A :class:`FlightCondition` from edge quantities in degrees."""
     return FlightCondition(speed, density, math.radians(alpha_deg), math.radians(beta_deg),
-                           {k: math.radians(v) for k, v in (deflections_deg or {}).items()})
+                           {k: math.radians(v) for k, v in (deflections_deg or {}).items()},
+                           mach)

@@ -58,6 +58,8 @@ class VortexLattice:
         -1 for the fixed part.
     surface_names, control_names : names for those indices.
     core_fraction : core radius as a fraction of the smaller panel dimension.
+    mach : freestream Mach number (0 <= M < 1) of the Prandtl-Glauert (Goethert) similarity
+        the kernels apply in the wind frame (:func:`goethert_stretch`).
     """
 
     mesh: PanelMesh
@@ -87,6 +89,7 @@ class VortexLattice:
     surface_names: tuple[str, ...]
     control_names: tuple[str, ...]
     core_fraction: float
+    mach: float = 0.0
 
     def __post_init__(self) -> None:
         for name, value in vars(self).items():
@@ -227,9 +230,30 @@ def check_memory(n_panels: int) -> None:
                             "--refine or the surfaces' panel counts)")
 
 
+def goethert_stretch(direction: np.ndarray, mach: float) -> np.ndarray:
+    """(3, 3) symmetric ``T = I + (1/beta - 1) e e^T``, ``beta = sqrt(1 - M^2)``: lengths
+    along the freestream direction ``e`` (3,) stretched by ``1/beta``.
+
+    The linearised compressible potential about a freestream along ``e`` is, with ``x`` along
+    it, ``phi(x, y, z) = Phi(x / beta, y, z) / beta`` where ``Phi`` solves Laplace's equation
+    about the stretched body (Goethert's rule).  A vortex lattice therefore evaluates every
+    Biot-Savart kernel at stretched points from stretched filaments and stretches the
+    velocity's ``e`` component back (``u = Phi_x / beta``, with the physical circulation in
+    the kernel): the physical induced velocity is ``T v_BS(T r; T filaments)``.  The rest of
+    the method -- the boundary condition with the physical normals, Zhukovsky's forces with
+    the physical filaments, eq. 12's terms -- is unchanged, and gives ``Gamma =
+    Gamma_inc(stretched) / beta`` up to second-order terms (perturbation times slope), the
+    linear theory's own order.  In the wind frame, so the finite-angle geometry and the
+    whiskers along ``V_inf`` transform together."""
+    e = np.asarray(direction, dtype=float)
+    e = e / np.linalg.norm(e)
+    beta = np.sqrt(1.0 - mach * mach)
+    return np.eye(3) + (1.0 / beta - 1.0) * np.outer(e, e)
+
+
 def build_lattice(mesh: PanelMesh, wake_direction: np.ndarray,
                   core_fraction: float = DEFAULT_CORE_FRACTION,
-                  twins: np.ndarray | None = None) -> VortexLattice:
+                  twins: np.ndarray | None = None, mach: float = 0.0) -> VortexLattice:
     """Vortex lattice of a panel mesh with whiskers along ``wake_direction``.
 
     Parameters
@@ -240,7 +264,11 @@ def build_lattice(mesh: PanelMesh, wake_direction: np.ndarray,
         point belongs to (> 0; results change by O(fraction^4)).
     twins : filament twins of the reference lattice, for a lattice rebuilt on deformed
         geometry (default: found here, see :func:`find_twins`).
+    mach : freestream Mach number, 0 <= M < 1 (:func:`goethert_stretch`).
     """
+    if not (np.isfinite(mach) and 0.0 <= mach < 1.0):
+        raise GeometryError(f"expected a subsonic Mach number 0 <= M < 1 (got {mach:g})",
+                            field="mach")
     check_memory(mesh.n_panels)
     wake_direction = np.asarray(wake_direction, dtype=float)
     wake_direction = wake_direction / np.linalg.norm(wake_direction)
@@ -322,7 +350,7 @@ def build_lattice(mesh: PanelMesh, wake_direction: np.ndarray,
         ring_surface=cat["surface"].astype(np.int64), ring_block=cat["block"].astype(np.int64),
         ring_strip=cat["strip"].astype(np.int64), ring_row=cat["row"].astype(np.int64),
         ring_control=cat["control"].astype(np.int64), surface_names=mesh.surface_names,
-        control_names=control_names, core_fraction=float(core_fraction))
+        control_names=control_names, core_fraction=float(core_fraction), mach=float(mach))
 
 
 def _compact(rings: np.ndarray, signs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

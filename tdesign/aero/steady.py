@@ -17,7 +17,7 @@ import scipy.linalg as linalg
 from .biot_savart import (induced_velocities, influence_matrix, pairwise_segment_velocities,
                           ring_velocity_matrix)
 from .flight import FlightCondition
-from .lattice import VortexLattice
+from .lattice import VortexLattice, goethert_stretch
 
 
 @dataclass(frozen=True)
@@ -33,11 +33,60 @@ class AerodynamicSystem:
         return linalg.lu_solve(self.lu_factors, rhs, check_finite=False)
 
 
+@dataclass(frozen=True)
+class KernelGeometry:
+    """The lattice's points as the Biot-Savart kernels see them: stretched along the
+    freestream by :func:`.lattice.goethert_stretch` at the lattice's Mach number (the
+    physical ones at M = 0), and the stretch ``T`` (3, 3) that maps a kernel velocity back.
+
+    Attributes: collocation (N, 3), normals (N, 3) (``T n``: ``n . T v = (T n) . v``),
+    segment_start, segment_end, segment_centres (S, 3), wake_start (W, 3) [m]; ``stretch``
+    None at M = 0.
+    """
+
+    collocation: np.ndarray
+    normals: np.ndarray
+    segment_start: np.ndarray
+    segment_end: np.ndarray
+    segment_centres: np.ndarray
+    wake_start: np.ndarray
+    stretch: np.ndarray | None
+
+    def velocity(self, kernel_velocity: np.ndarray, axis: int = -1) -> np.ndarray:
+        """The physical velocity of a kernel's, whose xyz run along ``axis``."""
+        if self.stretch is None:
+            return kernel_velocity
+        return np.moveaxis(np.tensordot(kernel_velocity, self.stretch, axes=([axis], [0])),
+                           -1, axis)
+
+
+def kernel_geometry(lattice: VortexLattice) -> KernelGeometry:
+    """:class:`KernelGeometry` of ``lattice`` (kept on it: a cache, not state)."""
+    cached = lattice.__dict__.get("_kernel_geometry")
+    if cached is not None:
+        return cached
+    if lattice.mach == 0.0:
+        geometry = KernelGeometry(lattice.collocation, lattice.normals, lattice.segment_start,
+                                  lattice.segment_end, lattice.segment_centres,
+                                  lattice.wake_start, None)
+    else:
+        stretch = goethert_stretch(lattice.wake_direction, lattice.mach)
+        geometry = KernelGeometry(lattice.collocation @ stretch, lattice.normals @ stretch,
+                                  lattice.segment_start @ stretch,
+                                  lattice.segment_end @ stretch,
+                                  lattice.segment_centres @ stretch,
+                                  lattice.wake_start @ stretch, stretch)
+    object.__setattr__(lattice, "_kernel_geometry", geometry)
+    return geometry
+
+
 def aerodynamic_system(lattice: VortexLattice) -> AerodynamicSystem:
-    """Build and LU-factor the influence matrix of eq. (6)."""
+    """Build and LU-factor the influence matrix of eq. (6) (compressible: in the stretched
+    space, :func:`kernel_geometry`)."""
+    kernel = kernel_geometry(lattice)
     influence = influence_matrix(
-        lattice.collocation, lattice.collocation_cores, lattice.normals, lattice.segment_start,
-        lattice.segment_end, lattice.segment_rings, lattice.segment_signs, lattice.wake_start,
+        kernel.collocation, lattice.collocation_cores, kernel.normals, kernel.segment_start,
+        kernel.segment_end, lattice.segment_rings, lattice.segment_signs, kernel.wake_start,
         lattice.wake_direction, lattice.wake_rings, lattice.wake_signs, lattice.n_rings)
     lu_factors = linalg.lu_factor(influence, overwrite_a=False, check_finite=False)
     return AerodynamicSystem(lattice=lattice, influence=influence, lu_factors=lu_factors)
@@ -57,15 +106,17 @@ def velocities_at_segments(lattice: VortexLattice, ring_gamma: np.ndarray) -> np
     gamma = np.asarray(ring_gamma, dtype=float)
     single = gamma.ndim == 1
     gamma2 = gamma[:, None] if single else gamma
+    kernel = kernel_geometry(lattice)
     velocity = induced_velocities(
-        lattice.segment_centres, lattice.segment_cores, lattice.segment_start,
-        lattice.segment_end, lattice.segment_map @ gamma2, lattice.wake_start,
+        kernel.segment_centres, lattice.segment_cores, kernel.segment_start,
+        kernel.segment_end, lattice.segment_map @ gamma2, kernel.wake_start,
         lattice.wake_direction, lattice.wake_map @ gamma2)
     viewer, seen, twin_velocity = _twin_velocities(lattice)
     if viewer.size:
         filament_gamma = lattice.segment_map @ gamma2
         np.subtract.at(velocity, viewer,
                        twin_velocity[:, None, :] * filament_gamma[seen][:, :, None])
+    velocity = kernel.velocity(velocity)
     return velocity[:, 0, :] if single else velocity
 
 
@@ -75,9 +126,10 @@ def _twin_velocities(lattice: VortexLattice) -> tuple[np.ndarray, np.ndarray, np
     if twins.size == 0:
         return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64), np.zeros((0, 3))
     viewer, seen = twins[:, 0], twins[:, 1]
-    velocity = pairwise_segment_velocities(lattice.segment_centres[viewer],
+    kernel = kernel_geometry(lattice)      # kernel (stretched) velocities, as the callers'
+    velocity = pairwise_segment_velocities(kernel.segment_centres[viewer],
                                            lattice.segment_cores[viewer],
-                                           lattice.segment_start[seen], lattice.segment_end[seen])
+                                           kernel.segment_start[seen], kernel.segment_end[seen])
     return viewer, seen, velocity
 
 
@@ -97,14 +149,16 @@ def velocities_at_segments_blocked(lattice: VortexLattice, ring_gamma: np.ndarra
     n_segments, n_rings, n_cases = lattice.n_segments, lattice.n_rings, gamma.shape[1]
     result = np.empty((n_segments, n_cases, 3))
     block = max(1, int(block_bytes // (24 * n_rings)))
-    centres, cores = lattice.segment_centres, lattice.segment_cores
+    kernel = kernel_geometry(lattice)
+    centres, cores = kernel.segment_centres, lattice.segment_cores
     for first in range(0, n_segments, block):
         last = min(first + block, n_segments)
         operator = ring_velocity_matrix(
-            centres[first:last], cores[first:last], lattice.segment_start, lattice.segment_end,
-            lattice.segment_rings, lattice.segment_signs, lattice.wake_start,
+            centres[first:last], cores[first:last], kernel.segment_start, kernel.segment_end,
+            lattice.segment_rings, lattice.segment_signs, kernel.wake_start,
             lattice.wake_direction, lattice.wake_rings, lattice.wake_signs, n_rings)
         _remove_twins(operator, lattice, first, last)
+        operator = kernel.velocity(operator, axis=1)
         product = operator.reshape(-1, n_rings) @ gamma            # (P*3, m)
         result[first:last] = product.reshape(last - first, 3, n_cases).transpose(0, 2, 1)
     return result

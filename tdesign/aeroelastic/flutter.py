@@ -23,6 +23,7 @@ from scipy.optimize import brentq, linear_sum_assignment
 
 from ..errors import TdesignError
 from .divergence import stiffness_margin
+from .onset import branch_names, describe_from_zero, extended_below, neutral_unstable
 from .sweep_steps import (AeroAt, dropped, matched_crossing, next_step,
                           oscillatory_unstable, tangent_divergence)
 
@@ -169,6 +170,8 @@ class FlutterResult:
     converged, iterations : whether the refinement of the critical speed met its tolerance
         (Brent's method on the damping; Newton's polish for fixed coefficients) and its steps.
     stability : the outcome as the one :class:`Stability` (set by :mod:`.stability`).
+    unstable_from_zero : the branches set aside as unstable from zero speed (negative
+        aerodynamic damping without structural damping, :mod:`.onset`): not a crossing.
     """
 
     flutter_speed: float | None
@@ -185,6 +188,7 @@ class FlutterResult:
     converged: bool = True
     iterations: int = 0
     stability: Stability | None = None
+    unstable_from_zero: tuple[str, ...] = ()
 
     def to_dict(self) -> dict:
         return {"flutter_speed_mps": self.flutter_speed,
@@ -195,7 +199,8 @@ class FlutterResult:
                 else [float(v) for v in self.participation],
                 "speed_max_mps": self.speed_max, "static_solves": self.static_solves,
                 "message": self.message, "search_converged": self.converged,
-                "search_iterations": self.iterations, **self.extra}
+                "search_iterations": self.iterations,
+                "unstable_from_zero": list(self.unstable_from_zero), **self.extra}
 
 
 def _growth(values: np.ndarray) -> float:
@@ -208,32 +213,6 @@ def _growth(values: np.ndarray) -> float:
 def _unstable(values: np.ndarray) -> bool:
     """Any root, oscillatory or real, in the right half-plane (beyond round-off)."""
     return _growth(values) > 0.0
-
-
-def _from_stable(speeds: np.ndarray, omega: np.ndarray, zeta: np.ndarray,
-                 aero_at: AeroAt) -> np.ndarray:
-    """``speeds`` with a grid below them if the system is already unstable at the first:
-    halving towards zero (where the aerodynamic forces vanish) finds a stable speed, and eight
-    speeds from it lead into the sweep, so the onset is bracketed and refined like any other
-    and never reported at the first speed of a sweep that started above it.  Unchanged if no
-    speed down to 1e-9 of the first is stable: the system is unstable without air."""
-    first = float(speeds[0])
-    try:
-        cq, cqdot = aero_at(first)
-        if not _unstable(root_values(omega, zeta, cq, cqdot)):
-            return speeds
-    except StaticDivergence:
-        pass
-    stable = first
-    for _ in range(30):
-        stable *= 0.5
-        try:
-            cq, cqdot = aero_at(stable)
-        except StaticDivergence:
-            continue
-        if not _unstable(root_values(omega, zeta, cq, cqdot)):
-            return np.concatenate([np.linspace(stable, first, 9)[:-1], speeds])
-    return speeds
 
 
 def flutter_search(omega: np.ndarray, zeta: np.ndarray | float, aero_at: AeroAt,
@@ -280,7 +259,7 @@ def flutter_search(omega: np.ndarray, zeta: np.ndarray | float, aero_at: AeroAt,
     labels = labels or [f"mode {i + 1}" for i in range(n)]
     omega_min = 2.0 * np.pi * minimum_frequency_hz
     requested_first = float(speeds[0])
-    speeds = _from_stable(np.asarray(speeds, dtype=float), omega, zeta, aero_at)
+    speeds = np.asarray(speeds, dtype=float)
 
     # zero speed, no aerodynamics: branch k is the upper root of mode k, branch n + k its
     # conjugate, with the exact eigenvectors [e_k, s e_k]
@@ -291,6 +270,28 @@ def flutter_search(omega: np.ndarray, zeta: np.ndarray | float, aero_at: AeroAt,
     for k in range(2 * n):
         previous_vectors[k % n, k] = 1.0
         previous_vectors[n + k % n, k] = previous_values[k]
+    zero_values, zero_vectors = previous_values, previous_vectors
+
+    def from_zero_order(speed: float) -> np.ndarray:
+        """The roots at ``speed`` in the zero-speed branches' order (2n,)."""
+        cq, cqdot = aero_at(speed)
+        values, vectors = roots(omega, zeta, cq, cqdot)
+        return values[track(zero_values, zero_vectors, values, vectors, n)]
+
+    # the first-speed rule (:mod:`.onset`): branches unstable from zero speed are set aside,
+    # an onset of any other below the first speed is extended below it and bracketed
+    aside = neutral_unstable(upper, lambda u: from_zero_order(u)[:n], requested_first)
+    keep = ~np.concatenate([aside, aside])
+
+    def unstable_kept(speed: float) -> bool:
+        try:
+            values = (from_zero_order(speed) if aside.any() else
+                      root_values(omega, zeta, *aero_at(speed)))
+        except StaticDivergence:
+            return True
+        return _unstable(values[keep] if aside.any() else values)
+
+    speeds = extended_below(speeds, unstable_kept)
 
     rows, history = [], []
     divergence_speed = None
@@ -314,7 +315,7 @@ def flutter_search(omega: np.ndarray, zeta: np.ndarray | float, aero_at: AeroAt,
             stopped = str(error)
             break
         except NoEquilibrium as error:
-            if not any(_unstable(values) for _, values, _ in history):
+            if not any(_unstable(values[keep]) for _, values, _ in history):
                 raise
             stopped = str(error)
             break
@@ -342,7 +343,7 @@ def flutter_search(omega: np.ndarray, zeta: np.ndarray | float, aero_at: AeroAt,
             rows.append({"speed_mps": speed, "branch": k, "mode": labels[k],
                          "frequency_hz": abs(values[k].imag) / (2 * np.pi),
                          "real_per_s": values[k].real, "damping_ratio": ratios[k]})
-        if not past_crossing and _unstable(values):
+        if not past_crossing and _unstable(values[keep]):
             break
         dense = index < fine_until or (dense_to is not None and speed < dense_to * (1 - 1e-9))
         step = 1 if dense else next_step(ratios, last, stride)
@@ -352,8 +353,18 @@ def flutter_search(omega: np.ndarray, zeta: np.ndarray | float, aero_at: AeroAt,
     table = pd.DataFrame(rows)
 
     def growth(values: np.ndarray) -> float:
-        """:func:`_growth` of the oscillatory roots only (flutter, not divergence)."""
+        """:func:`_growth` of the kept oscillatory roots only (flutter, not divergence)."""
+        values = values[keep]
         return _growth(values[np.abs(values.imag) > omega_min])
+
+    def kept_values(u: float, reference: np.ndarray) -> np.ndarray:
+        """The roots at ``u``: all of them, or (branches set aside) in the branch order of
+        ``reference`` (2n,), the bracket's start, so the set-aside ones can be left out."""
+        cq, cqdot = aero_at(u)
+        values = root_values(omega, zeta, cq, cqdot)
+        if not aside.any():
+            return values
+        return values[track_by_values(reference, values)[0]]
 
     refinement = {"converged": True, "iterations": 0}
 
@@ -369,9 +380,10 @@ def flutter_search(omega: np.ndarray, zeta: np.ndarray | float, aero_at: AeroAt,
         refinement["converged"] &= bool(report.converged)
         return root
 
+    bracket_start = {"values": previous_values}
+
     def flutter_growth(u: float) -> float:
-        cq, cqdot = aero_at(u)
-        return growth(root_values(omega, zeta, cq, cqdot))
+        return growth(kept_values(u, bracket_start["values"]))
 
     # Static divergence: a root through s = 0, i.e. the aeroelastic stiffness Omega^2 - Cq
     # turning singular (a complex pair that meets the real axis in the right half-plane, after
@@ -396,30 +408,30 @@ def flutter_search(omega: np.ndarray, zeta: np.ndarray | float, aero_at: AeroAt,
         divergence_speed = estimate if estimate is not None else divergence_speed
 
     def any_growth(u: float) -> float:
-        cq, cqdot = aero_at(u)
-        return _growth(root_values(omega, zeta, cq, cqdot))
+        return _growth(kept_values(u, bracket_start["values"])[keep])
 
     flutter_speed = frequency = branch = participation = None
     unstable_from_zero = False
     for index, (speed, values, vectors) in enumerate(history):
         # bracket on any root in the right half-plane: an oscillatory pair that went unstable
         # between two grid speeds may have split into real roots by the next one
-        if _unstable(values):
-            # unstable at the first speed only when no speed is stable (see _from_stable)
+        if _unstable(values[keep]):
+            # unstable at the first speed only when no speed is stable (:mod:`.onset`)
             unstable_from_zero = index == 0
+            bracket_start["values"] = history[max(index - 1, 0)][1]
             # the deformed geometry: the matched point of each branch unstable past the onset
             # (every one must be found: the lowest decides; else Brent's method on the damping)
             matches = [] if crossing_at is None or index == 0 else [
                 matched_crossing(crossing_at, history[index - 1][0], speed, values[k],
-                                 tolerance) for k in oscillatory_unstable(values, omega_min)]
+                                 tolerance) for k in oscillatory_unstable(values, omega_min)
+                if keep[k]]
             matched = None
             if matches and None not in matches:
                 matched = min(found for found, _ in matches)
                 refinement["iterations"] += sum(steps for _, steps in matches)
             onset = speed if index == 0 else matched or refine(any_growth,
                                                                history[index - 1][0], speed)
-            cq, cqdot = aero_at(onset)
-            at_onset = root_values(omega, zeta, cq, cqdot)
+            at_onset = kept_values(onset, bracket_start["values"])[keep]
             if abs(at_onset[np.argmax(at_onset.real)].imag) <= omega_min:
                 # a real root through zero: static divergence, whatever the determinant says
                 if divergence_speed is None or onset < divergence_speed:
@@ -439,8 +451,9 @@ def flutter_search(omega: np.ndarray, zeta: np.ndarray | float, aero_at: AeroAt,
             # one nearest the axis at the refined onset (the first to cross); a neutral root
             # (a mode the air does not touch) may lie nearer still but is not unstable past it
             candidates = oscillatory_unstable(values, omega_min)
+            candidates = candidates[keep[candidates]]
             if not candidates.size:    # the pair split into real roots by the next speed
-                candidates = np.flatnonzero(np.abs(values_f.imag) > omega_min)
+                candidates = np.flatnonzero((np.abs(values_f.imag) > omega_min) & keep)
             critical = candidates[np.argmax(values_f[candidates].real)]
             branch = int(critical % n)
             frequency = abs(values_f[critical].imag) / (2 * np.pi)
@@ -451,8 +464,10 @@ def flutter_search(omega: np.ndarray, zeta: np.ndarray | float, aero_at: AeroAt,
     if unstable_from_zero and not (divergence_speed is not None and flutter_speed is not None
                                    and divergence_speed < flutter_speed):
         flutter_speed = 0.0
+    set_aside = branch_names([labels[k] for k in np.flatnonzero(aside)],
+                             [damped[k] / (2 * np.pi) for k in np.flatnonzero(aside)])
     message = describe(flutter_speed, frequency, None if branch is None else labels[branch],
-                       divergence_speed, speed_max, requested_first, stopped)
+                       divergence_speed, speed_max, requested_first, stopped, set_aside)
     solves = static_solves() if static_solves else 0
     return FlutterResult(flutter_speed=flutter_speed, flutter_frequency_hz=frequency,
                          critical_branch=branch,
@@ -460,13 +475,21 @@ def flutter_search(omega: np.ndarray, zeta: np.ndarray | float, aero_at: AeroAt,
                          participation=participation, divergence_speed=divergence_speed,
                          speed_max=speed_max, table=table, static_solves=solves,
                          message=message, converged=refinement["converged"],
-                         iterations=refinement["iterations"])
+                         iterations=refinement["iterations"], unstable_from_zero=set_aside)
 
 
 def describe(flutter_speed: float | None, frequency_hz: float | None, mode: str | None,
              divergence_speed: float | None, speed_max: float, first_speed: float,
-             stopped: str | None = None) -> str:
-    """The one line that says what a flutter search found (speeds [m/s])."""
+             stopped: str | None = None, from_zero: tuple[str, ...] = ()) -> str:
+    """The one line that says what a flutter search found (speeds [m/s]), with the branches
+    set aside as unstable from zero speed (``from_zero``: :func:`.onset.branch_names`)."""
+    line = _describe(flutter_speed, frequency_hz, mode, divergence_speed, speed_max,
+                     first_speed, stopped)
+    return line + ("; " + describe_from_zero(from_zero) if from_zero else "")
+
+
+def _describe(flutter_speed, frequency_hz, mode, divergence_speed, speed_max, first_speed,
+              stopped) -> str:
     if divergence_speed is not None and (flutter_speed is None or divergence_speed
                                           < flutter_speed):
         message = f"static divergence at {divergence_speed:.4g} m/s before any flutter"

@@ -20,16 +20,18 @@ from typing import Callable
 
 import numpy as np
 import pandas as pd
-from scipy.optimize import brentq
+from scipy.optimize import brentq, linear_sum_assignment
 
 from .divergence import divergence_mode
 from .flutter import FlutterResult, NoEquilibrium, Stability, StaticDivergence, describe
+from .onset import branch_names, extended_below, neutral_unstable
 
 PK_STEPS = 40               # frequency iterations of one branch at one speed
 SMALL_WAVENUMBER = 1e-6     # below this (times the table's largest) the damping uses the slope
 HEAVY_DAMPING = 0.5         # damping ratio beyond which a branch's p-k root is only estimated
 HEAVY_STEPS = 6             # ... after this many steps
 SWEEP_TOLERANCE = 1e-7      # roots of the V-g table (the crossing is refined to 1e-9)
+NUDGE = 1e-6                # a guess's real part moved by this times |p| (see branch_roots)
 
 
 @dataclass(frozen=True)
@@ -50,6 +52,11 @@ class BranchRoot:
 def _growth(p: complex) -> float:
     """Re p less a relative round-off margin (> 0: unstable)."""
     return p.real - 1e-9 * abs(p)
+
+
+def _growths(p: np.ndarray) -> np.ndarray:
+    """:func:`_growth` of each root of ``p`` (m,)."""
+    return p.real - 1e-9 * np.abs(p)
 
 
 @dataclass(frozen=True)
@@ -98,7 +105,9 @@ def branch_roots(structure, forces, density: float, speed: float, guesses: np.nd
     step, which converges in 2-4 steps from the previous speed's root and vector (a full
     eigensolution per branch and step is what made p-k 35 times the quasi-steady search)."""
     matrices = _Matrices.of(structure)
-    p = np.array(guesses, dtype=complex)
+    # a guess on the imaginary axis with a real-structured vector keeps an undamped system's
+    # iteration on the axis past a coalescence, whose roots have left it: a nudge off it
+    p = np.array(guesses, dtype=complex) + NUDGE * np.abs(guesses)
     x = np.array(starts, dtype=complex)
     x /= np.linalg.norm(x, axis=1, keepdims=True)
     identity = np.eye(2 * matrices.size)
@@ -132,6 +141,60 @@ def branch_roots(structure, forces, density: float, speed: float, guesses: np.nd
             break
     return [BranchRoot(complex(p[r]), x[r], bool(done[r]), int(steps[r]))
             for r in range(len(p))]
+
+
+SAME_ROOT = 1e-6      # two branches within this (relative) of each other hold one root
+NEUTRAL = 1e-7        # |Re p| below this times |p| at both ends of a bracket: untouched by air
+LEAD_IN = np.array([0.05, 0.1, 0.2, 0.4, 0.7])   # a fixed-forces sweep's speeds before its first
+JUMP = 0.3            # a branch whose root moved more than this (relative) over one step ...
+MIN_STEP = 1.0 / 256  # ... has the step halved down to this fraction of the speed
+
+
+def _lost(roots: list[BranchRoot], previous: np.ndarray, keep: np.ndarray) -> bool:
+    """Whether a kept branch did not converge or jumped by more than :data:`JUMP` of its
+    root from the previous speed's (``previous`` (r,)): a step too long to continue over."""
+    p = np.array([r.p for r in roots])
+    jumped = np.abs(p - previous) > JUMP * np.abs(previous)
+    unconverged = np.array([not r.converged for r in roots])
+    return bool(np.any((jumped | unconverged) & keep))
+
+
+def separated(structure, forces, density: float, speed: float, found: list[BranchRoot],
+              previous: np.ndarray) -> list[BranchRoot]:
+    """``found`` with branches that converged onto one root (a coalescence, where the two
+    roots of a flutter pair meet and part) sent to distinct roots: the eigenvalues of the
+    first-order form at their wavenumber that no other branch holds, assigned to the branches
+    nearest their roots at the previous speed (``previous`` (r,)), then iterated again from
+    there (at the coalescence itself the double root stays with both)."""
+    p = np.array([r.p for r in found])
+    same = np.abs(p[:, None] - p[None, :]) <= SAME_ROOT * np.abs(p)[:, None]
+    np.fill_diagonal(same, False)
+    if not same.any():
+        return found
+    matrices = _Matrices.of(structure)
+    found = list(found)
+    handled: set[int] = set()
+    for first in np.flatnonzero(same.any(axis=1)):
+        if first in handled:
+            continue
+        group = np.append(first, np.flatnonzero(same[first]))
+        handled.update(int(g) for g in group)
+        kappa = np.array([abs(p[first].imag) / speed])
+        values, vectors = np.linalg.eig(matrices.states(forces, speed, density, kappa)[0])
+        # the candidates: the upper roots no branch outside the group holds
+        others = np.delete(p, group)
+        held = (np.abs(values[:, None] - others[None, :]) <= 1e-4 * np.abs(values)[:, None]
+                ).any(axis=1) if others.size else np.zeros(len(values), dtype=bool)
+        upper = np.flatnonzero((values.imag > 0.0) & ~held)
+        if len(upper) < len(group):
+            continue
+        cost = np.abs(previous[group][:, None] - values[upper][None, :])
+        _, columns = linear_sum_assignment(cost)
+        again = branch_roots(matrices, forces, density, speed, values[upper][columns],
+                             vectors[:, upper][:, columns].T, SWEEP_TOLERANCE)
+        for branch, root in zip(group, again):
+            found[branch] = root
+    return found
 
 
 def branch_root(structure, forces, density: float, speed: float, previous: BranchRoot,
@@ -168,47 +231,95 @@ def pk_flutter(structure, forces, density: float, speeds: np.ndarray,
     (no divergence looked for above it), as :func:`.flutter.flutter_search` does."""
     forces_at = forces if callable(forces) else (lambda speed: forces)
     speeds = np.asarray(speeds, dtype=float)
+    requested_first = float(speeds[0])
     matrices = _Matrices.of(structure)
     m = structure.size
     labels = labels or [f"mode {i + 1}" for i in range(m)]
     omega_min = 2.0 * np.pi * minimum_frequency_hz
     zeta = np.broadcast_to(np.asarray(structure.zeta, dtype=float), (m,))
-    guesses = np.array([complex(-z * w, w * np.sqrt(max(1.0 - z * z, 0.0)))
-                        for z, w in zip(zeta, structure.omega)])
-    starts = _structural_starts(matrices, guesses)
+    structural = np.array([complex(-z * w, w * np.sqrt(max(1.0 - z * z, 0.0)))
+                           for z, w in zip(zeta, structure.omega)])
+    structural_starts = _structural_starts(matrices, structural)
+
+    def from_structure(speed: float) -> np.ndarray:
+        """The branches' roots (m,) at ``speed``, each continued from its structural root
+        (what the sweep computes at its first speed)."""
+        at_speed = forces_at(speed)
+        found = separated(matrices, at_speed, density, speed,
+                          branch_roots(matrices, at_speed, density, speed, structural,
+                                       structural_starts, SWEEP_TOLERANCE), structural)
+        return np.array([r.p for r in found])
+
+    # the first-speed rule of both engines (:mod:`.onset`)
+    aside = neutral_unstable(structural, from_structure, float(speeds[0]))
+    keep = ~aside
+    # past a static divergence the p-k roots (harmonic, upper half-plane) do not show the
+    # real root: a first speed beyond it is unstable, and the sweep starts below
+    fixed_divergence = None if callable(forces) else divergence_mode(
+        structure.stiffness, forces.at(0.0).real, density)
+
+    def unstable_kept(speed: float) -> bool:
+        if fixed_divergence is not None and speed >= fixed_divergence[0]:
+            return True
+        try:
+            return bool(np.any(_growths(from_structure(speed))[keep] > 0.0))
+        except StaticDivergence:
+            return True
+
+    speeds = extended_below(speeds, unstable_kept)
+    if not callable(forces) and len(speeds) and speeds[0] > LEAD_IN[0] * requested_first:
+        # fixed forces: every branch continued from low speed, where it is its structural
+        # root, rather than from the structural roots at a first speed that may lie past a
+        # coalescence (where they lead to the wrong roots)
+        speeds = np.concatenate([LEAD_IN * float(speeds[0]), speeds])
+    guesses, starts = structural, structural_starts
     rows, history = [], []
     converged = True
     stopped = None
     divergence_speed = None
-    for speed in speeds:
+    queue = [float(u) for u in speeds]
+    while queue:
+        speed = queue[0]
         try:
-            at_speed = forces_at(float(speed))
+            at_speed = forces_at(speed)
         except StaticDivergence as error:
             divergence_speed, stopped = error.speed, str(error)
             break
         except NoEquilibrium as error:   # past a crossing the sweep ends; before one, an error
-            if not any(_growth(r.p) > 0.0 for _, roots in history for r in roots):
+            if not any(_growth(r.p) > 0.0 for _, roots in history
+                       for r, kept in zip(roots, keep) if kept):
                 raise
             stopped = str(error)
             break
-        roots = branch_roots(matrices, at_speed, density, float(speed), guesses, starts,
-                             SWEEP_TOLERANCE)
+        previous = np.array([r.p for r in history[-1][1]]) if history else guesses
+        roots = separated(matrices, at_speed, density, speed,
+                          branch_roots(matrices, at_speed, density, speed, guesses,
+                                       starts, SWEEP_TOLERANCE), previous)
+        if history and _lost(roots, previous, keep) and speed - history[-1][0] > (
+                MIN_STEP * speed):
+            # a branch jumped (or did not converge) over a long step: continuation lost it,
+            # so the step is halved, as often as needed, before the grid speed is taken
+            queue.insert(0, 0.5 * (history[-1][0] + speed))
+            guesses = previous
+            starts = np.array([r.state for r in history[-1][1]])
+            continue
+        queue.pop(0)
         converged &= all(r.converged for r in roots)
-        history.append((float(speed), roots))
+        history.append((speed, roots))
         # the next speed's guesses extrapolated along each branch (fewer iterations)
         guesses = np.array([r.p for r in roots])
         starts = np.array([r.state for r in roots])
-        if len(history) >= 2:
+        if len(history) >= 2 and queue:
             (u0, before), (u1, _) = history[-2], history[-1]
-            step = (speeds[min(len(history), len(speeds) - 1)] - u1) / (u1 - u0)
+            step = (queue[0] - u1) / (u1 - u0)
             guesses = guesses + step * (guesses - np.array([b.p for b in before]))
         for k, r in enumerate(roots):
-            rows.append({"speed_mps": float(speed), "branch": k, "mode": labels[k],
+            rows.append({"speed_mps": speed, "branch": k, "mode": labels[k],
                          "frequency_hz": abs(r.p.imag) / (2 * np.pi), "real_per_s": r.p.real,
                          "damping_ratio": -r.p.real / max(abs(r.p), 1e-300),
                          "reduced_wavenumber_per_m": abs(r.p.imag) / speed})
         if not past_crossing and any(_growth(r.p) > 0.0 and abs(r.p.imag) > omega_min
-                                     for r in roots):
+                                     for r, kept in zip(roots, keep) if kept):
             break
     table = pd.DataFrame(rows)
     speed_max = float(speeds[-1])
@@ -230,41 +341,69 @@ def pk_flutter(structure, forces, density: float, speeds: np.ndarray,
         (u0, before), (u1, after) = history[index - 1], history[index]
         # a root the air does not touch sits on the axis without damping: round-off is not
         # instability (the sweep's margin, :func:`.flutter._growth`)
-        crossing = [k for k in range(m) if _growth(before[k].p) <= 0.0 < _growth(after[k].p)
-                    and abs(after[k].p.imag) > omega_min]
+        crossing = [k for k in range(m) if keep[k] and _growth(before[k].p) <= 0.0
+                    < _growth(after[k].p) and abs(after[k].p.imag) > omega_min]
         if not crossing:
             continue
-        # the earliest of the crossing branches: refine each, keep the lowest
-        best = None
-        for k in crossing:
-            def growth(u: float, k=k, start=before[k]) -> float:
-                return branch_root(matrices, forces_at(u), density, u, start).p.real
-            try:
-                root, report = brentq(growth, u0, u1, xtol=tolerance * u0, rtol=1e-12,
-                                      full_output=True, disp=False)
-            except (ValueError, StaticDivergence):
-                root, report = u1, None
-                converged = False
-            if report is not None:
-                iterations += report.iterations
-                converged &= bool(report.converged)
-            if best is None or root < best[0]:
-                best = (root, k)
-        flutter_speed, branch = best
-        at_flutter = branch_root(matrices, forces_at(flutter_speed), density, flutter_speed,
-                                 before[branch])
+        # Brent's method on the largest growth of the kept oscillatory branches, each
+        # continued from the bracket's start (one branch's own continuation can land on its
+        # partner's root past a coalescence, and lose the sign change)
+        starting = np.array([b.p for b in before])
+        vectors = np.array([b.state for b in before])
+
+        def roots_at(u: float) -> list[BranchRoot]:
+            at_u = forces_at(u)
+            return separated(matrices, at_u, density, u,
+                             branch_roots(matrices, at_u, density, u, starting, vectors),
+                             starting)
+
+        # the branches that take part: kept, oscillatory, and not a mode the air does not
+        # touch (on the axis at both ends of the bracket, nearer it than any crossing)
+        def untouched(k: int) -> bool:
+            return all(abs(r.p.real) <= NEUTRAL * abs(r.p) for r in (before[k], after[k]))
+
+        taking_part = [k for k in range(m) if keep[k] and not untouched(k)
+                       and abs(after[k].p.imag) > omega_min] or crossing
+
+        def growth(u: float) -> float:
+            found = roots_at(u)
+            return max(_growth(found[k].p) for k in taking_part
+                       if abs(found[k].p.imag) > omega_min)
+
+        try:
+            flutter_speed, report = brentq(growth, u0, u1, xtol=tolerance * u0, rtol=1e-12,
+                                           full_output=True, disp=False)
+            iterations += report.iterations
+            converged &= bool(report.converged)
+        except (ValueError, StaticDivergence):
+            flutter_speed = u1
+            converged = False
+        found = roots_at(flutter_speed)
+        branch = max((k for k in taking_part if abs(found[k].p.imag) > omega_min),
+                     key=lambda k: _growth(found[k].p))
+        at_flutter = found[branch]
         frequency = abs(at_flutter.p.imag) / (2 * np.pi)
         q = np.abs(at_flutter.vector)
         participation = q / q.max()
         break
-    if history and any(_growth(r.p) > 0.0 for r in history[0][1]):
-        flutter_speed = None   # unstable at the first speed: reported, not bracketed
-        converged = False
+    first_unstable = [k for k, r in enumerate(history[0][1]) if keep[k]
+                      and _growth(r.p) > 0.0] if history else []
+    if first_unstable:
+        # unstable at the first speed only where no speed below is stable (:mod:`.onset`):
+        # unstable without air
+        branch = first_unstable[0]
+        at_flutter = history[0][1][branch]
+        flutter_speed, frequency = 0.0, abs(at_flutter.p.imag) / (2 * np.pi)
+        participation = np.abs(at_flutter.vector) / np.abs(at_flutter.vector).max()
+        iterations, converged = 0, False
+    set_aside = branch_names([labels[k] for k in np.flatnonzero(aside)],
+                             [structure.omega[k] / (2 * np.pi) for k in np.flatnonzero(aside)])
     message = describe(flutter_speed, frequency, None if branch is None else labels[branch],
-                       divergence_speed, speed_max, float(speeds[0]), stopped)
+                       divergence_speed, speed_max, requested_first, stopped, set_aside)
     # at low speeds every branch's k grows beyond any table while the forces vanish with
     # rho U^2; what must lie inside the table is the crossing
-    out_of_table = bool(flutter_speed and 2 * np.pi * frequency / flutter_speed
+    crossing_wavenumber = (2 * np.pi * frequency / flutter_speed if flutter_speed else None)
+    out_of_table = bool(flutter_speed and crossing_wavenumber
                         > forces_at(flutter_speed).wavenumber_max)
     if out_of_table:
         message += ("; its reduced frequency lies beyond the Q(k) table (raise "
@@ -287,5 +426,7 @@ def pk_flutter(structure, forces, density: float, speeds: np.ndarray,
                          speed_max=speed_max, table=table, message=message,
                          static_solves=static_solves() if static_solves else 0,
                          converged=converged, iterations=iterations, stability=point,
+                         unstable_from_zero=set_aside,
                          extra={"aerodynamics": "unsteady", "solver": "p-k",
-                                "outside_table": out_of_table})
+                                "outside_table": out_of_table,
+                                "crossing_wavenumber_per_m": crossing_wavenumber})

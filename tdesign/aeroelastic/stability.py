@@ -212,7 +212,8 @@ def search(structure, cq: np.ndarray, cqdot: np.ndarray, density: float, speeds:
                      divergence_speed=divergence_speed,
                      converged=point.converged, iterations=point.iterations, stability=point,
                      message=describe(flutter_speed, frequency, sweep.critical_mode,
-                                      divergence_speed, speed_max, float(speeds[0])))
+                                      divergence_speed, speed_max, float(speeds[0]),
+                                      from_zero=sweep.unstable_from_zero))
     return point, result
 
 

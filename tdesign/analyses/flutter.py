@@ -178,10 +178,11 @@ class Flutter(AnalysisKind):
 
     def evaluate(self, case: CaseInput) -> Outcome:
         p = case.parameters
-        condition = condition_from_degrees(p["alpha_deg"], p["beta_deg"],
-                                           p.get("deflections_deg") or {})
         settings = flutter_settings(case.settings, p["linearization"],
                                     p["geometry"] == "deformed")
+        condition = condition_from_degrees(p["alpha_deg"], p["beta_deg"],
+                                           p.get("deflections_deg") or {},
+                                           mach=settings.unsteady.mach)
         if "aerodynamics" in p:
             settings = replace(settings, aerodynamics=p["aerodynamics"])
         result = analyse(case.model.aeroelastic(), condition, math.radians(p["phi_st_deg"]),

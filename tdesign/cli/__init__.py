@@ -18,7 +18,8 @@ from ..errors import InputError, TdesignError
 from ..threads import one_blas_thread
 from .gaf import command_gaf
 from .options import (EXIT_ANALYSIS, EXIT_INPUT, EXIT_OK, Parser, angle, count, deflection,
-                      positive, ranged, refine_option, unsteady_options, unsteady_values,
+                      mach_option, positive, ranged, refine_option, unsteady_options,
+                      unsteady_values,
                       writable_file, writable_folder)
 
 LINEARIZATION_CHOICES = ("full", "classical", "corrected", "exact")
@@ -33,7 +34,7 @@ def _cmd_aero(args: argparse.Namespace) -> int:
     strips = writable_file(args.strips, "--strips")
     model = load_model(args.model, args.refine)
     condition = condition_from_degrees(args.alpha_deg, args.beta_deg, dict(args.deflection),
-                                       args.speed, args.density)
+                                       args.speed, args.density, args.mach)
     state, loads = analyse(model, condition)
     if strips:
         strip_loads(state).to_csv(strips, index=False)
@@ -93,7 +94,7 @@ def _aeroelastic_inputs(args: argparse.Namespace):
 
     loaded = load_model(args.model, args.refine)
     condition = condition_from_degrees(args.alpha_deg, args.beta_deg, dict(args.deflection),
-                                       getattr(args, "speed", 1.0), args.density)
+                                       getattr(args, "speed", 1.0), args.density, args.mach)
     model = loaded.aeroelastic()
     # the lattice at the asked setting must be clear of itself before anything is written
     check_geometry_clearance(model.with_setting(math.radians(args.phi_st_deg)).geometry)
@@ -275,6 +276,7 @@ def build_parser() -> argparse.ArgumentParser:
                       help="air density (kg/m^3)")
     aero.add_argument("--deflection", type=deflection, action="append", default=[],
                       metavar="NAME=DEG", help="control deflection, repeatable")
+    mach_option(aero)
     aero.add_argument("--strips", metavar="CSV", help="write the spanwise loads to CSV")
     aero.add_argument("--json", action="store_true", help="print one JSON object")
     refine_option(aero)
@@ -354,6 +356,7 @@ def build_parser() -> argparse.ArgumentParser:
     static = commands.add_parser("static", help="static aeroelastic equilibrium (eq. 17)")
     aeroelastic_options(static)
     static.add_argument("--speed", type=positive, required=True, help="m/s")
+    mach_option(static)
     static.add_argument("--method", choices=("modal", "full"), default="modal",
                         help="modal (default) or all FE DOFs")
     static.add_argument("--modes", type=count, default=settings["n_modes"],

@@ -31,7 +31,8 @@ def command_gaf(args: argparse.Namespace) -> int:
     model = loaded.aeroelastic().with_setting(math.radians(args.phi_st_deg))
     condition = FlightCondition(1.0, 1.0, math.radians(args.alpha_deg),
                                 math.radians(args.beta_deg),
-                                {name: math.radians(v) for name, v in args.deflection})
+                                {name: math.radians(v) for name, v in args.deflection},
+                                args.mach)
     assembly = assemble(model.structure)
     modes = modal_analysis(assembly, args.modes)
     modes.check_restrained()

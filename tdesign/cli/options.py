@@ -124,6 +124,14 @@ def writable_file(text: str | None, option: str) -> Path | None:
     return path
 
 
+def mach_option(command: argparse.ArgumentParser, default: float = 0.0) -> None:
+    """``--mach``: the freestream Mach number of every aerodynamic model (0 <= M < 1)."""
+    command.add_argument("--mach", type=ranged(0.0, 1.0, "a subsonic Mach number", False),
+                         default=default, help="freestream Mach number, 0 <= M < 1: "
+                         "Prandtl-Glauert in the vortex lattice, the doublet lattice's "
+                         "kernel (default %(default)g)")
+
+
 def unsteady_options(command: argparse.ArgumentParser, defaults: dict) -> None:
     """``--aerodynamics`` and the Q(k) table's options, ranged as in the study schema
     (``defaults``: its ``settings.unsteady``)."""
@@ -137,8 +145,7 @@ def unsteady_options(command: argparse.ArgumentParser, defaults: dict) -> None:
     command.add_argument("--reduced-frequencies", type=whole(4, 64, "a table size"),
                          default=defaults["n_reduced_frequencies"],
                          help="table size (default %(default)d)")
-    command.add_argument("--mach", type=ranged(0.0, 1.0, "a Mach number", False),
-                         default=defaults["mach"], help="Mach number (default %(default)g)")
+    mach_option(command, defaults["mach"])
     command.add_argument("--rfa-lags", type=whole(0, 12, "a lag count"),
                          default=defaults["rfa_lags"],
                          help="lags of the rational approximation (default %(default)d)")

@@ -197,7 +197,7 @@ def linearisation_base(model: AeroelasticModel, condition: FlightCondition,
     if linearization == "classical":
         # the same planform seen by a freestream and wake along -x, without steady loading
         plain = build_lattice(lattice.mesh, np.array([-1.0, 0.0, 0.0]), model.core_fraction,
-                              lattice.segment_twins)
+                              lattice.segment_twins, lattice.mach)
         perturbation_system = aerodynamic_system(plain)
         perturbation_coupling = couple(plain, assembly, reference, node_positions)
     else:

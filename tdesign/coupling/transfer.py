@@ -129,7 +129,7 @@ class LatticeCoupling:
         """
         mesh = self.deformed_mesh(base.mesh, assembly, np.asarray(displacement).reshape(-1, 6))
         return build_lattice(mesh, base.wake_direction, base.core_fraction,
-                             base.segment_twins)
+                             base.segment_twins, base.mach)
 
 
 def _owning_units(structure, surface: str, control: str | None) -> str:

@@ -11,13 +11,15 @@ on the lattice's own panels is
 with ``B^phi = -e . (theta x n)`` (``e`` the body-axis flow direction, unit speed) and
 ``B^v = n . u`` the normalwash per unit amplitude and per unit rate at the collocation points,
 ``Phi_l`` the motion of the quarter-chord centres where the box loads act.  Like every classical
-method it sees the planform without its steady loading.  The steady-load correction of the
-T-tail literature adds the increment of eq. 12's linearisation over the classical one,
+method it sees the planform without its steady loading, and its boxes lie in planes through the
+flow direction.  Two corrections make the total the vortex lattice's at zero frequency: the
+steady correction (:func:`steady_corrected`) replaces ``Q_DLM(0)`` by the vortex lattice's
+``Cq`` of the chosen linearisation, and the load terms add eq. 12's damping increment over the
+classical linearisation,
 
-    Q(kappa) = Q_DLM(kappa) + [C_full - C_classical](kappa),   C(kappa) = Cq + i kappa Cqdot,
+    Q(kappa) = Q_DLM(kappa) - Q_DLM(0) + Cq + i kappa (Cqdot - Cqdot_classical),
 
-(``linearization: classical`` drops the bracket), so at ``kappa -> 0`` the total is eq. 12's
-quasi-steady ``Cq``.  ``Q`` depends on the geometry and the mode shapes, not on the structural
+so at ``kappa -> 0`` the total is the quasi-steady ``Cq`` of the whole modal block.  ``Q`` depends on the geometry and the mode shapes, not on the structural
 design of a fixed basis: it is tabulated once per lattice and setting and interpolated
 (cubic splines in ``kappa``) in between.
 """
@@ -65,13 +67,24 @@ class UnsteadyForces:
         return float(self.wavenumbers[-1])
 
     def at(self, wavenumber: float) -> np.ndarray:
-        """``Q`` (m, m) at ``wavenumber`` [1/m] (cubic spline; held at the table's last value
-        beyond it: a crossing out there is reported as out of range)."""
-        return self._spline()(min(max(wavenumber, 0.0), self.wavenumber_max))
+        """``Q`` (m, m) at ``wavenumber`` [1/m], as :meth:`at_many`."""
+        return self.at_many(np.array([float(wavenumber)]))[0]
 
     def at_many(self, wavenumbers: np.ndarray) -> np.ndarray:
-        """``Q`` (r, m, m) at each of ``wavenumbers`` (r,) [1/m], as :meth:`at`."""
-        return self._spline()(np.clip(wavenumbers, 0.0, self.wavenumber_max))
+        """``Q`` (r, m, m) at each of ``wavenumbers`` (r,) [1/m]: cubic splines inside the
+        table; beyond its last wavenumber the stiffness ``Re Q`` and the damping coefficient
+        ``Im Q / kappa`` are held at their last values (the aerodynamic damping of a branch
+        at a low speed, whose ``kappa = omega / U`` lies beyond any table, then tends to the
+        table's instead of to zero).  A crossing out there is never a result: the table is
+        extended to cover it (:func:`tdesign.aeroelastic.unsteady_analysis.unsteady_flutter`)."""
+        kappa = np.maximum(np.asarray(wavenumbers, dtype=float), 0.0)
+        top = self.wavenumber_max
+        values = self._spline()(np.minimum(kappa, top))
+        beyond = kappa > top
+        if beyond.any():
+            last = self.matrices[-1]
+            values[beyond] = last.real + 1j * (kappa[beyond] / top)[:, None, None] * last.imag
+        return values
 
     def _spline(self) -> CubicSpline:
         spline = self.__dict__.get("_cached_spline")
@@ -152,13 +165,32 @@ def unsteady_forces(model, condition, linearization: str, assembly: Assembly,
     if base is None:
         base = linearisation_base(model, condition, "full" if linearization == "classical"
                                   else linearization, assembly)
-    matrices = doublet_lattice_forces(base, assembly, motions, wavenumbers, mach)
-    if linearization != "classical":
-        classical = linearisation_base(model, condition, "classical", assembly,
-                                       base.state.lattice, base.coupling)
-        cq_c, cqdot_c = classical.linearise(motions)
+    q_dlm = doublet_lattice_forces(base, assembly, motions, wavenumbers, mach)
+    classical = linearisation_base(model, condition, "classical", assembly,
+                                   base.state.lattice, base.coupling)
+    cq_c, cqdot_c = classical.linearise(motions)
+    if linearization == "classical":
+        cq, cqdot = cq_c, cqdot_c
+    else:
         cq, cqdot = replace(base, linearization=linearization).linearise(motions)
-        matrices = matrices + ((cq - cq_c)[None] + 1j * wavenumbers[:, None, None]
-                               * (cqdot - cqdot_c)[None])
-    return UnsteadyForces(wavenumbers=wavenumbers, matrices=matrices, mach=float(mach),
-                          linearization=linearization)
+    return UnsteadyForces(wavenumbers=wavenumbers,
+                          matrices=steady_corrected(q_dlm, wavenumbers, cq, cqdot - cqdot_c),
+                          mach=float(mach), linearization=linearization)
+
+
+def steady_corrected(q_dlm: np.ndarray, wavenumbers: np.ndarray, cq: np.ndarray,
+                     cqdot_increment: np.ndarray) -> np.ndarray:
+    """``Q(kappa) = Q_DLM(kappa) - Q_DLM(0) + Cq + i kappa dCqdot`` (K, m, m).
+
+    The steady correction of the doublet lattice (the correction-matrix practice of NASTRAN
+    users, here on the generalized forces): the vortex lattice's quasi-steady stiffness
+    ``Cq`` (m, m) replaces the doublet lattice's own at zero frequency, so that ``Q(0)`` is
+    the vortex lattice's on the whole modal block.  The doublet lattice's boxes lie in planes
+    through the flow direction (its kernel has no other), so a set stabilizer's incidence,
+    which the vortex lattice keeps, is outside it: ``Q_DLM(0)`` and the classical ``Cq``
+    differ by 15-34 % on the reference T-tail's antisymmetric modes (measured, at phi_st 0 to
+    +-12 deg).  The frequency dependence ``Q_DLM(kappa) - Q_DLM(0)`` stays the doublet
+    lattice's; ``dCqdot`` (m, m) is the load terms' damping increment over the classical
+    linearisation (zero for ``classical``)."""
+    kappa = np.asarray(wavenumbers, dtype=float)[:, None, None]
+    return q_dlm - q_dlm[0][None] + cq[None] + 1j * kappa * cqdot_increment[None]

@@ -22,6 +22,7 @@ from ..aeroelastic.stability import ModalStructure, Stability, polish
 from ..aeroelastic.unsteady_analysis import checked_fit
 from ..aeroelastic.unsteady_settings import UnsteadySettings
 from ..coupling.unsteady import UnsteadyForces, unsteady_forces
+from ..errors import AnalysisError
 from .reduced import ReducedStructure
 
 
@@ -50,6 +51,12 @@ def unsteady_critical_speed(reduced: ReducedStructure, forces: UnsteadyBasisForc
     sweep = pk_flutter(ModalStructure(reduced.omega, reduced.zeta), forces.table.project(psi),
                        density, speeds, labels, tolerance)
     speed_max = sweep.speed_max
+    if sweep.extra["outside_table"]:     # never a number: the basis table must cover it
+        raise AnalysisError(
+            f"a design's p-k crossing at {sweep.flutter_speed:.4g} m/s lies beyond the Q(k) "
+            f"table (omega / U = {sweep.extra['crossing_wavenumber_per_m']:.3g} 1/m, the "
+            f"table's last {forces.table.wavenumber_max:.3g} 1/m): raise "
+            "settings.unsteady.reduced_frequency_max")
     divergence = divergence_mode(reduced.stiffness, forces.rational.steady, density)
     flutter = None
     point = sweep.stability

@@ -42,7 +42,8 @@ class UnsteadySpec(Strict):
         _UNSTEADY.n_reduced_frequencies, description="reduced frequencies in the table, "
         "quadratic from 0")
     mach: Annotated[Number, Field(ge=0.0, lt=1.0)] = Field(
-        _UNSTEADY.mach, description="Mach number of the doublet-lattice kernel (subsonic)")
+        _UNSTEADY.mach, description="freestream Mach number of every aerodynamic model: "
+        "Prandtl-Glauert in the vortex lattice, the doublet-lattice kernel (subsonic)")
     rfa_lags: Annotated[int, Field(ge=0, le=12)] = Field(
         _UNSTEADY.rfa_lags, description="lag terms of Roger's rational approximation")
     rfa_tolerance: Annotated[Number, Field(gt=0.0, lt=1.0)] = Field(
