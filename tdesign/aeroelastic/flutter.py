@@ -23,7 +23,8 @@ from scipy.optimize import brentq, linear_sum_assignment
 
 from ..errors import TdesignError
 from .divergence import stiffness_margin
-from .onset import branch_names, describe_from_zero, extended_below, neutral_unstable
+from .messages import describe
+from .onset import branch_names, extended_below, neutral_unstable
 from .sweep_steps import (AeroAt, dropped, matched_crossing, next_step,
                           oscillatory_unstable, tangent_divergence)
 
@@ -476,32 +477,3 @@ def flutter_search(omega: np.ndarray, zeta: np.ndarray | float, aero_at: AeroAt,
                          speed_max=speed_max, table=table, static_solves=solves,
                          message=message, converged=refinement["converged"],
                          iterations=refinement["iterations"], unstable_from_zero=set_aside)
-
-
-def describe(flutter_speed: float | None, frequency_hz: float | None, mode: str | None,
-             divergence_speed: float | None, speed_max: float, first_speed: float,
-             stopped: str | None = None, from_zero: tuple[str, ...] = ()) -> str:
-    """The one line that says what a flutter search found (speeds [m/s]), with the branches
-    set aside as unstable from zero speed (``from_zero``: :func:`.onset.branch_names`)."""
-    line = _describe(flutter_speed, frequency_hz, mode, divergence_speed, speed_max,
-                     first_speed, stopped)
-    return line + ("; " + describe_from_zero(from_zero) if from_zero else "")
-
-
-def _describe(flutter_speed, frequency_hz, mode, divergence_speed, speed_max, first_speed,
-              stopped) -> str:
-    if divergence_speed is not None and (flutter_speed is None or divergence_speed
-                                          < flutter_speed):
-        message = f"static divergence at {divergence_speed:.4g} m/s before any flutter"
-        return message + (f" ({stopped})" if stopped else "")
-    if flutter_speed is None:
-        return f"no flutter up to {speed_max:.4g} m/s"
-    if flutter_speed == 0.0:
-        return (f"unstable from zero speed: {frequency_hz:.4g} Hz ({mode} branch) "
-                "has negative damping without air (check the damping and the structure)")
-    message = f"flutter at {flutter_speed:.4g} m/s, {frequency_hz:.4g} Hz ({mode} branch)"
-    if flutter_speed < first_speed:
-        message += f", below the first speed of the sweep ({first_speed:.4g} m/s)"
-    if stopped:
-        message += f"; the sweep stopped past it ({stopped})"
-    return message

@@ -23,7 +23,8 @@ import pandas as pd
 from scipy.optimize import brentq, linear_sum_assignment
 
 from .divergence import divergence_mode
-from .flutter import FlutterResult, NoEquilibrium, Stability, StaticDivergence, describe
+from .flutter import FlutterResult, NoEquilibrium, Stability, StaticDivergence
+from .messages import describe
 from .onset import branch_names, extended_below, neutral_unstable
 
 PK_STEPS = 40               # frequency iterations of one branch at one speed
@@ -195,6 +196,30 @@ def separated(structure, forces, density: float, speed: float, found: list[Branc
         for branch, root in zip(group, again):
             found[branch] = root
     return found
+
+
+def _bisected(matrices, forces_at, density: float, low: float, at_low: list[BranchRoot],
+              high: float, at_high: list[BranchRoot], taking_part: list[int],
+              omega_min: float, tolerance: float, steps: int = 60):
+    """The crossing in [``low``, ``high``] by bisection, each trial speed's roots continued
+    from the stable end's (a short step: the continuation follows its branches), until the
+    bracket is ``tolerance`` of the speed: ``(speed, roots, steps, converged)``."""
+    for step in range(1, steps + 1):
+        middle = 0.5 * (low + high)
+        at_u = forces_at(middle)
+        starting = np.array([r.p for r in at_low])
+        found = separated(matrices, at_u, density, middle,
+                          branch_roots(matrices, at_u, density, middle, starting,
+                                       np.array([r.state for r in at_low])), starting)
+        unstable = any(_growth(found[k].p) > 0.0 and abs(found[k].p.imag) > omega_min
+                       for k in taking_part)
+        if unstable:
+            high, at_high = middle, found
+        else:
+            low, at_low = middle, found
+        if high - low <= tolerance * low:
+            return high, at_high, step, True
+    return high, at_high, steps, False
 
 
 def branch_root(structure, forces, density: float, speed: float, previous: BranchRoot,
@@ -375,10 +400,15 @@ def pk_flutter(structure, forces, density: float, speeds: np.ndarray,
                                            full_output=True, disp=False)
             iterations += report.iterations
             converged &= bool(report.converged)
+            found = roots_at(flutter_speed)
         except (ValueError, StaticDivergence):
-            flutter_speed = u1
-            converged = False
-        found = roots_at(flutter_speed)
+            # the continuation from the bracket's start did not see the sign change at its
+            # end (it found other roots there): bisection continued from the stable end
+            flutter_speed, found, steps, settled = _bisected(
+                matrices, forces_at, density, u0, before, u1, after, taking_part, omega_min,
+                tolerance)
+            iterations += steps
+            converged &= settled
         branch = max((k for k in taking_part if abs(found[k].p.imag) > omega_min),
                      key=lambda k: _growth(found[k].p))
         at_flutter = found[branch]

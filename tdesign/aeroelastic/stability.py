@@ -23,7 +23,8 @@ import numpy as np
 
 from ..coupling.generalized import scaled_forces
 from .divergence import divergence_mode
-from .flutter import FlutterResult, Stability, describe, flutter_search
+from .flutter import FlutterResult, Stability, flutter_search
+from .messages import describe
 
 POLISH_STEPS = 8      # Newton steps on Re s(V) = 0; quadratic from the bracket: 3-4 suffice
 
