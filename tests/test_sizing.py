@@ -43,7 +43,8 @@ VARIABLES = [
 
 
 def dsm_problem(targets=24.0, variables=VARIABLES, points=((0.0, 0.0), (4.0, 6.0)),
-                deformed=False, n_modes=8, aerodynamics="quasi_steady") -> SizingProblem:
+                deformed=False, n_modes=8, aerodynamics="quasi_steady",
+                unsteady=None) -> SizingProblem:
     data = YamlDocument(MODEL).data
     specs = [DesignVariableSpec(**v) for v in variables]
     loaded = model_from_data(data, str(MODEL))
@@ -56,7 +57,8 @@ def dsm_problem(targets=24.0, variables=VARIABLES, points=((0.0, 0.0), (4.0, 6.0
     return SizingProblem(build, parameters, lower, upper, initial,
                          tuple(EnvelopePoint(np.radians(a), np.radians(p)) for a, p in points),
                          SizingSettings(target_speed=targets, n_modes=n_modes, n_speeds=30,
-                                        deformed=deformed, aerodynamics=aerodynamics),
+                                        deformed=deformed, aerodynamics=aerodynamics,
+                                        **({} if unsteady is None else {"unsteady": unsteady})),
                          names=tuple(v["name"] for v in variables))
 
 
@@ -78,14 +80,22 @@ def test_modal_damping_derivative_matches_central_differences():
     assert np.allclose(psi.T @ reduced.damping @ psi, np.diag(0.04 * reduced.omega), atol=1e-12)
 
 
-def test_reduced_flutter_on_own_modes_equals_the_flutter_analysis():
+@pytest.mark.parametrize("mach", [0.0, 0.6])
+def test_reduced_flutter_on_own_modes_equals_the_flutter_analysis(mach):
     """One stability engine: the sizing's reduced design on its own modes and the flutter
-    analysis find the same crossing, polished to round-off (not to the search tolerance)."""
-    problem = dsm_problem(n_modes=10)
+    analysis find the same crossing, polished to round-off (not to the search tolerance),
+    at M 0 and at M 0.6 (the sizing's flight conditions carry the study's Mach)."""
+    from tdesign.aeroelastic.unsteady_settings import UnsteadySettings
+
+    problem = dsm_problem(n_modes=10, unsteady=UnsteadySettings(mach=mach))
     model = problem.build(problem.initial).with_setting(np.radians(6.0))
-    condition = FlightCondition(1.0, 1.225, np.radians(4.0), 0.0, {})
+    condition = FlightCondition(1.0, 1.225, np.radians(4.0), 0.0, {}, mach)
     reference = flutter_analysis(model, condition, FlutterSettings(n_modes=10))
     evaluation = problem.evaluate(problem.initial)
+    if mach:
+        incompressible = flutter_analysis(model, FlightCondition(1.0, 1.225, np.radians(4.0)),
+                                          FlutterSettings(n_modes=10))
+        assert abs(reference.flutter_speed / incompressible.flutter_speed - 1.0) > 0.01
     assert reference.stability.kind == "flutter" and reference.converged
     # both are Newton-polished; what is left is the modes' round-off: the Ritz eigenproblem
     # and the modal solver reach the same modes by different routes, and the low frequencies

@@ -179,7 +179,10 @@ class SizingProblem:
         return self._bases
 
     def _condition(self, point: EnvelopePoint, speed: float) -> FlightCondition:
-        return FlightCondition(speed, self.settings.density, point.alpha, 0.0, {})
+        """The envelope point's flight condition at ``speed`` [m/s] and the study's Mach
+        (``settings.unsteady.mach``: the vortex lattice's and the doublet lattice's)."""
+        return FlightCondition(speed, self.settings.density, point.alpha, 0.0, {},
+                               self.settings.unsteady.mach)
 
     def _key(self, values: np.ndarray) -> str:
         digest = hashlib.sha256(np.ascontiguousarray(self.basis_values).tobytes()
