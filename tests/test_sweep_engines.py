@@ -142,3 +142,26 @@ def test_a_crossing_beyond_the_table_is_flagged_with_its_wavenumber():
     inside = pk_flutter(ModalStructure(omega, 0.0), _table(cq, cqdot), RHO,
                         np.linspace(0.5 * speed, 2 * speed, 20), tolerance=1e-9)
     assert not inside.extra["outside_table"]
+
+
+def test_speed_dependent_forces_cross_at_the_matched_point(damped_pair):
+    """Forces that change with the speed (the deformed geometry's, here ``Cq (1 + 0.02 U)``):
+    the p-k sweep finishes its crossing by the matched point ``V(u) = u`` of each speed's
+    table held fixed, and lands where the state-space sweep's Brent's method on the damping
+    does (to the tolerance), with fewer evaluations of the forces than Brent's needs."""
+    omega, cq, cqdot, _ = damped_pair
+    calls = []
+
+    def table_at(u: float) -> UnsteadyForces:
+        calls.append(u)
+        return _table(cq * (1.0 + 0.02 * u), cqdot)
+
+    grid = np.linspace(1.0, 30.0, 30)
+    quasi = flutter_search(omega, 0.0, lambda u: (RHO * u**2 * cq * (1.0 + 0.02 * u),
+                                                  RHO * u * cqdot), grid, tolerance=1e-10)
+    pk = pk_flutter(ModalStructure(omega, 0.0), table_at, RHO, grid, tolerance=1e-10,
+                    past_crossing=False)
+    assert pk.flutter_speed == pytest.approx(quasi.flutter_speed, rel=1e-8)
+    visited = pk.table.speed_mps.nunique()
+    # the matched point: a few tables past the grid's (the from-zero probes below it aside)
+    assert len({u for u in calls if u >= grid[0]}) - visited <= 4

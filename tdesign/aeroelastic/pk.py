@@ -26,6 +26,7 @@ from .divergence import divergence_mode
 from .flutter import FlutterResult, NoEquilibrium, Stability, StaticDivergence
 from .messages import describe
 from .onset import branch_names, extended_below, neutral_unstable
+from .sweep_steps import matched_crossing
 
 PK_STEPS = 40               # frequency iterations of one branch at one speed
 SMALL_WAVENUMBER = 1e-6     # below this (times the table's largest) the damping uses the slope
@@ -196,6 +197,51 @@ def separated(structure, forces, density: float, speed: float, found: list[Branc
         for branch, root in zip(group, again):
             found[branch] = root
     return found
+
+
+FROZEN_STEPS = 8      # secant steps on the crossing of one speed's forces held fixed
+
+
+def _frozen_crossing(matrices, forces, density: float, start: BranchRoot, speed: float,
+                     tolerance: float) -> float:
+    """The speed [m/s] at which the branch continued from ``start`` crosses ``Re p = 0`` with
+    ``forces`` held fixed (secant steps from ``speed``; NaN where they do not settle): the
+    crossing of one equilibrium's table, which costs no static solve."""
+    def growth(u: float) -> float:
+        return branch_root(matrices, forces, density, u, start).p.real
+
+    u_a, u_b = speed, speed * (1.0 + 1e-3)
+    g_a, g_b = growth(u_a), growth(u_b)
+    for _ in range(FROZEN_STEPS):
+        if g_b == g_a:
+            return np.nan
+        u_a, u_b, g_a = u_b, u_b - g_b * (u_b - u_a) / (g_b - g_a), g_b
+        if not (np.isfinite(u_b) and u_b > 0.0):
+            return np.nan
+        if abs(u_b - u_a) <= tolerance * u_b:
+            return u_b
+        g_b = growth(u_b)
+    return np.nan
+
+
+def _matched(matrices, forces_at, density: float, low: float, high: float,
+             at_high: list[BranchRoot], crossing: list[int], tolerance: float
+             ) -> tuple[float, int] | None:
+    """The matched point ``V(u) = u`` in [``low``, ``high``] of each crossing branch (its
+    crossing with the forces of speed ``u`` held fixed, :func:`_frozen_crossing`), the lowest
+    with the steps taken (static solves); ``None`` if one is not found (Brent's method then):
+    :func:`.sweep_steps.matched_crossing`, the state-space sweep's algorithm."""
+    found = []
+    for k in crossing:
+        def crossing_at(u: float, near: complex, start=at_high[k]) -> float:
+            return _frozen_crossing(matrices, forces_at(u), density, start, u, tolerance)
+
+        match = matched_crossing(crossing_at, low, high, at_high[k].p, tolerance)
+        if match is None:
+            return None
+        found.append(match)
+    speed = min(u for u, _ in found)
+    return speed, sum(steps for _, steps in found)
 
 
 def _bisected(matrices, forces_at, density: float, low: float, at_low: list[BranchRoot],
@@ -395,11 +441,19 @@ def pk_flutter(structure, forces, density: float, speeds: np.ndarray,
             return max(_growth(found[k].p) for k in taking_part
                        if abs(found[k].p.imag) > omega_min)
 
+        matched = _matched(matrices, forces_at, density, u0, u1, after, crossing,
+                           tolerance) if callable(forces) else None
         try:
-            flutter_speed, report = brentq(growth, u0, u1, xtol=tolerance * u0, rtol=1e-12,
-                                           full_output=True, disp=False)
-            iterations += report.iterations
-            converged &= bool(report.converged)
+            if matched is not None:
+                # speed-dependent forces (the deformed geometry): the matched point of the
+                # crossing branches, as the state-space sweep finishes its crossing
+                flutter_speed, steps = matched
+                iterations += steps
+            else:
+                flutter_speed, report = brentq(growth, u0, u1, xtol=tolerance * u0,
+                                               rtol=1e-12, full_output=True, disp=False)
+                iterations += report.iterations
+                converged &= bool(report.converged)
             found = roots_at(flutter_speed)
         except (ValueError, StaticDivergence):
             # the continuation from the bracket's start did not see the sign change at its
