@@ -13,6 +13,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 from scipy.special import hankel2
 
@@ -545,28 +546,39 @@ def test_the_steady_corrected_forces_equal_the_vortex_lattice_at_zero_frequency(
                                q_dlm - q_dlm[0], rtol=0, atol=1e-12 * np.abs(q_dlm).max())
 
 
-@pytest.mark.parametrize("alpha, phi_st, apart", [(4.0, 6.0, 0.005), (0.0, 12.0, 0.01)])
-def test_zero_structural_damping_no_longer_hides_the_flutter(alpha, phi_st, apart, capsys):
+@pytest.mark.parametrize("alpha, phi_st", [(4.0, 6.0), (0.0, 12.0)])
+def test_zero_structural_damping_no_longer_hides_the_flutter(alpha, phi_st, tmp_path, capsys):
     """The issue's commands: at zeta = 0 a 25 Hz stabilizer in-plane branch is unstable from
     zero speed (negative aerodynamic damping); it is named and set aside, and both engines
     give the fin flutter that zeta = 0.001 gives (before: p-k "no flutter up to 60 m/s", the
     quasi-steady sweep "flutter at 0.001 m/s").  The 0.001 of damping moves the speed by
-    0.4-0.5 % at alpha 4 / phi_st 6 and 0.6-0.9 % at alpha 0 / phi_st 12 (a flat damping
-    curve), hence the bounds; no crossing lies outside the Q(k) table."""
+    0.4-0.5 % at alpha 4 / phi_st 6 and 0.6-0.9 % at alpha 0 / phi_st 12, where the damping
+    curve is flat: there the zeta = 0 sweep's damping ratio at the zeta = 0.001 speed is
+    -0.001 (measured -0.00107 with p-k), which is what the structural damping buys, so the
+    difference is physics, not a defect of the sweep; no crossing lies outside the table."""
+    import json
+
     from tdesign.cli import main
 
-    speeds = {}
     for aerodynamics in ("quasi_steady", "unsteady"):
+        speeds, tables = {}, {}
         for zeta in ("0", "0.001"):
+            out = tmp_path / f"{aerodynamics}_{zeta}"
             assert main(["flutter", REFERENCE, "--alpha-deg", str(alpha), "--phi-st-deg",
                          str(phi_st), "--symmetry", "antisymmetric", "--modes", "32",
-                         "--damping", zeta, "--aerodynamics", aerodynamics, "--json"]) == 0
-            import json
+                         "--damping", zeta, "--aerodynamics", aerodynamics, "--speed-max",
+                         "20", "--speeds", "81", "--out", str(out), "--json"]) == 0
             result = json.loads(capsys.readouterr().out)
             assert "torsion of fin" in result["critical_mode"]
             assert (len(result["unstable_from_zero"]) == 1) == (zeta == "0")
             if aerodynamics == "unsteady":
                 assert not result["outside_table"]
-            speeds[aerodynamics, zeta] = result["flutter_speed_mps"]
-        low, high = speeds[aerodynamics, "0"], speeds[aerodynamics, "0.001"]
-        assert low < high <= (1 + apart) * low
+            speeds[zeta] = result["flutter_speed_mps"]
+            tables[zeta] = (pd.read_csv(out / "vg.csv"), result["critical_branch"])
+        assert speeds["0"] < speeds["0.001"] <= 1.01 * speeds["0"]
+        if alpha == 4.0:
+            assert speeds["0.001"] <= 1.005 * speeds["0"]
+        table, branch = tables["0"]
+        curve = table[table.branch == branch].sort_values("speed_mps")
+        ratio = np.interp(speeds["0.001"], curve.speed_mps, curve.damping_ratio)
+        assert ratio == pytest.approx(-0.001, rel=0.2), ratio
