@@ -46,8 +46,12 @@ def coarse_copy(study_path: Path, directory: Path) -> Path:
     """The repository's study with its model path made absolute and its grids thinned."""
     study = yaml.safe_load(study_path.read_text())
     study["model"] = str((study_path.parent / study["model"]).resolve())
-    study["settings"] = {**study.get("settings", {}), "n_speeds": 12, "n_modes": 6,
-                         "speed_max_mps": 40.0}
+    own = study.get("settings", {})
+    # the tunnel model's studies to 40 m/s; a full-scale case (the NASA wing flutters at
+    # 153 m/s) keeps its own range
+    study["settings"] = {**own, "n_speeds": 12, "n_modes": 6,
+                         "speed_max_mps": own["speed_max_mps"]
+                         if own.get("speed_max_mps", 0.0) > 100.0 else 40.0}
     analysis = study["analysis"]
     for key in ("alpha_deg", "phi_st_deg", "speed_mps"):
         if isinstance(analysis.get(key), list):
