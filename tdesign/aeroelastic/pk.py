@@ -149,16 +149,20 @@ SAME_ROOT = 1e-6      # two branches within this (relative) of each other hold o
 NEUTRAL = 1e-7        # |Re p| below this times |p| at both ends of a bracket: untouched by air
 LEAD_IN = np.array([0.05, 0.1, 0.2, 0.4, 0.7])   # a fixed-forces sweep's speeds before its first
 JUMP = 0.3            # a branch whose root moved more than this (relative) over one step ...
-MIN_STEP = 1.0 / 256  # ... has the step halved down to this fraction of the speed
+MIN_STEP = 1.0 / 16   # ... has the step halved down to this fraction of the speed
 
 
 def _lost(roots: list[BranchRoot], previous: np.ndarray, keep: np.ndarray) -> bool:
-    """Whether a kept branch did not converge or jumped by more than :data:`JUMP` of its
-    root from the previous speed's (``previous`` (r,)): a step too long to continue over."""
+    """Whether a kept branch that can flutter did not converge or jumped by more than
+    :data:`JUMP` of its root from the previous speed's (``previous`` (r,)): a step too long
+    to continue over.  Branches damped beyond :data:`HEAVY_DAMPING` (whose p-k root is only an
+    estimate, and wanders) and real roots are not watched: they are far from flutter."""
     p = np.array([r.p for r in roots])
     jumped = np.abs(p - previous) > JUMP * np.abs(previous)
     unconverged = np.array([not r.converged for r in roots])
-    return bool(np.any((jumped | unconverged) & keep))
+    watched = keep & (-previous.real < HEAVY_DAMPING * np.abs(previous)) & (
+        np.abs(previous.imag) > NEUTRAL * np.abs(previous))
+    return bool(np.any((jumped | unconverged) & watched))
 
 
 def separated(structure, forces, density: float, speed: float, found: list[BranchRoot],
@@ -171,6 +175,8 @@ def separated(structure, forces, density: float, speed: float, found: list[Branc
     p = np.array([r.p for r in found])
     same = np.abs(p[:, None] - p[None, :]) <= SAME_ROOT * np.abs(p)[:, None]
     np.fill_diagonal(same, False)
+    # a root damped beyond HEAVY_DAMPING is an estimate, far from flutter: left shared
+    same &= (-p.real < HEAVY_DAMPING * np.abs(p))[:, None]
     if not same.any():
         return found
     matrices = _Matrices.of(structure)
@@ -312,14 +318,18 @@ def pk_flutter(structure, forces, density: float, speeds: np.ndarray,
                            for z, w in zip(zeta, structure.omega)])
     structural_starts = _structural_starts(matrices, structural)
 
+    continued: dict[float, np.ndarray] = {}
+
     def from_structure(speed: float) -> np.ndarray:
         """The branches' roots (m,) at ``speed``, each continued from its structural root
-        (what the sweep computes at its first speed)."""
-        at_speed = forces_at(speed)
-        found = separated(matrices, at_speed, density, speed,
-                          branch_roots(matrices, at_speed, density, speed, structural,
-                                       structural_starts, SWEEP_TOLERANCE), structural)
-        return np.array([r.p for r in found])
+        (what the sweep computes at its first speed; kept per speed)."""
+        if speed not in continued:
+            at_speed = forces_at(speed)
+            found = separated(matrices, at_speed, density, speed,
+                              branch_roots(matrices, at_speed, density, speed, structural,
+                                           structural_starts, SWEEP_TOLERANCE), structural)
+            continued[speed] = np.array([r.p for r in found])
+        return continued[speed]
 
     # the first-speed rule of both engines (:mod:`.onset`)
     aside = neutral_unstable(structural, from_structure, float(speeds[0]))
@@ -338,10 +348,12 @@ def pk_flutter(structure, forces, density: float, speeds: np.ndarray,
             return True
 
     speeds = extended_below(speeds, unstable_kept)
-    if not callable(forces) and len(speeds) and speeds[0] > LEAD_IN[0] * requested_first:
-        # fixed forces: every branch continued from low speed, where it is its structural
-        # root, rather than from the structural roots at a first speed that may lie past a
-        # coalescence (where they lead to the wrong roots)
+    if not callable(forces) and len(speeds) and _lost(
+            [BranchRoot(p, x, True, 0) for p, x in zip(from_structure(float(speeds[0])),
+                                                       structural_starts)], structural, keep):
+        # fixed forces, a first speed whose roots lie far from the structural ones (it may
+        # lie past a coalescence, where the structural roots lead to the wrong ones): every
+        # branch continued from low speed, where it is its structural root
         speeds = np.concatenate([LEAD_IN * float(speeds[0]), speeds])
     guesses, starts = structural, structural_starts
     rows, history = [], []
