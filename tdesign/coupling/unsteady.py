@@ -19,9 +19,10 @@ classical linearisation,
 
     Q(kappa) = Q_DLM(kappa) - Q_DLM(0) + Cq + i kappa (Cqdot - Cqdot_classical),
 
-so at ``kappa -> 0`` the total is the quasi-steady ``Cq`` of the whole modal block.  ``Q`` depends on the geometry and the mode shapes, not on the structural
-design of a fixed basis: it is tabulated once per lattice and setting and interpolated
-(cubic splines in ``kappa``) in between.
+so at ``kappa -> 0`` the total is the quasi-steady ``Cq`` of the whole modal block.  ``Q``
+depends on the geometry and the mode shapes, not on the structural design of a fixed basis:
+it is tabulated once per lattice and setting and interpolated (cubic splines in ``kappa``) in
+between.
 """
 
 from __future__ import annotations
