@@ -98,3 +98,22 @@ def test_the_mach_option_refuses_m_1_on_every_command(command):
     assert run.returncode == 2
     lines = run.stderr.strip().splitlines()
     assert len(lines) == 1 and "subsonic Mach number" in lines[0]
+
+
+def test_one_mach_for_both_lattices():
+    """A flight condition at one Mach and a Q(k) table asked at another contradict each other:
+    one line naming ``settings.unsteady.mach`` (the CLI and the studies set both from one
+    value)."""
+    from dataclasses import replace as replaced
+
+    from tdesign.aero.flight import condition_from_degrees
+    from tdesign.aeroelastic.analysis import FlutterSettings, flutter_analysis
+    from tdesign.io.model_file import load_model
+
+    model = load_model("studies/models/nasa_15deg_swept_wing.yaml").aeroelastic()
+    settings = FlutterSettings(n_modes=3, damping=0.0, speed_max=250.0, n_speeds=20,
+                               aerodynamics="unsteady")
+    settings = replaced(settings, unsteady=replaced(settings.unsteady, mach=0.3))
+    with pytest.raises(InputError, match=r"settings.unsteady.mach: the doublet lattice's "
+                                         r"Mach 0.3 differs from the flight condition's 0.45"):
+        flutter_analysis(model, condition_from_degrees(0.0, mach=0.45), settings)

@@ -15,8 +15,8 @@ from dataclasses import replace
 import numpy as np
 
 from ..coupling.generalized import linearisation_base
-from ..coupling.unsteady import (UnsteadyForces, doublet_lattice_forces, steady_corrected,
-                                 unsteady_forces)
+from ..coupling.unsteady import (UnsteadyForces, checked_mach, doublet_lattice_forces,
+                                 steady_corrected, unsteady_forces)
 from ..errors import AnalysisError, InputError
 from .deformed import deformed_coefficients
 from .flutter import FlutterResult
@@ -138,7 +138,8 @@ def _pk_sweep(model, condition, settings, unsteady: UnsteadySettings, modes, kep
     base = linearisation_base(model, condition, "full" if settings.linearization == "classical"
                               else settings.linearization, modes.assembly)
     forces = unsteady_forces(model, condition, settings.linearization, modes.assembly,
-                             modes.shapes[:, kept], wavenumbers, unsteady.mach, base=base)
+                             modes.shapes[:, kept], wavenumbers,
+                             checked_mach(condition, unsteady.mach), base=base)
     structure = ModalStructure(modes.omega[kept], settings.damping)
     solved: dict = {}
     if settings.deformed:

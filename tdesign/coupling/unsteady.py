@@ -100,6 +100,16 @@ class UnsteadyForces:
                                                 vectors))
 
 
+def checked_mach(condition, mach: float) -> float:
+    """The one Mach number of both lattices: the flight condition's; a table's settings that
+    name another (``settings.unsteady.mach``) contradict it."""
+    if mach != condition.mach:
+        raise InputError(f"the doublet lattice's Mach {mach:g} differs from the flight "
+                         f"condition's {condition.mach:g} (one Mach for both lattices)",
+                         field="settings.unsteady.mach")
+    return float(condition.mach)
+
+
 def check_wavenumbers(wavenumbers: np.ndarray) -> np.ndarray:
     """The table's wavenumbers (K,) [1/m]: finite, increasing, starting at 0, at least 4."""
     values = np.asarray(wavenumbers, dtype=float)

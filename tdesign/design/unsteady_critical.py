@@ -21,7 +21,7 @@ from ..aeroelastic.rational import RationalForces
 from ..aeroelastic.stability import ModalStructure, Stability, polish
 from ..aeroelastic.unsteady_analysis import checked_fit
 from ..aeroelastic.unsteady_settings import UnsteadySettings
-from ..coupling.unsteady import UnsteadyForces, unsteady_forces
+from ..coupling.unsteady import UnsteadyForces, checked_mach, unsteady_forces
 from ..errors import AnalysisError
 from .reduced import ReducedStructure
 
@@ -39,7 +39,8 @@ def basis_forces(model, condition, linearization: str, assembly, shapes: np.ndar
     """``Q(k)`` of the basis ``shapes`` (n_dof, m) about ``condition`` and its fit."""
     half_chord = 0.5 * model.geometry.reference.chord
     table = unsteady_forces(model, condition, linearization, assembly, shapes,
-                            unsteady.reduced_frequencies() / half_chord, unsteady.mach)
+                            unsteady.reduced_frequencies() / half_chord,
+                            checked_mach(condition, unsteady.mach))
     return UnsteadyBasisForces(table, checked_fit(table, unsteady))
 
 
