@@ -49,9 +49,9 @@ class UnsteadyForces:
     ----------
     wavenumbers : (K,) increasing, ``omega / U`` [1/m], the first 0.
     matrices : (K, m, m) the generalized forces at those wavenumbers.
-    mach : Mach number of the kernel.
-    linearization : ``classical`` (doublet lattice alone) or the steady linearisation whose
-        load terms were added.
+    mach : Mach number of the kernel (the flight condition's).
+    linearization : the vortex lattice's linearisation the table is steady-corrected to
+        (``classical``: no load terms; the others add their damping increment).
     """
 
     wavenumbers: np.ndarray
