@@ -165,3 +165,26 @@ def test_speed_dependent_forces_cross_at_the_matched_point(damped_pair):
     visited = pk.table.speed_mps.nunique()
     # the matched point: a few tables past the grid's (the from-zero probes below it aside)
     assert len({u for u in calls if u >= grid[0]}) - visited <= 4
+
+
+def test_a_strided_p_k_sweep_finds_the_whole_grids_crossing_with_fewer_tables(damped_pair):
+    """Where each speed costs a static equilibrium the p-k sweep strides with the state-space
+    sweep's rules: the same crossing as the whole grid's, at fewer speeds."""
+    omega, cq, cqdot, _ = damped_pair
+
+    def counted(calls):
+        def table_at(u: float) -> UnsteadyForces:
+            calls.append(u)
+            return _table(cq * (1.0 + 0.02 * u), cqdot)
+        return table_at
+
+    grid = np.linspace(1.0, 30.0, 59)
+    whole_calls, strided_calls = [], []
+    whole = pk_flutter(ModalStructure(omega, 0.0), counted(whole_calls), RHO, grid,
+                       tolerance=1e-10, past_crossing=False)
+    strided = pk_flutter(ModalStructure(omega, 0.0), counted(strided_calls), RHO, grid,
+                         tolerance=1e-10, past_crossing=False, stride=4)
+    assert strided.flutter_speed == pytest.approx(whole.flutter_speed, rel=1e-9)
+    # measured 23 against 29 (the pair's damping falls steadily, so the guard stops the
+    # stride well before the crossing)
+    assert len(set(strided_calls)) <= len(set(whole_calls)) - 4

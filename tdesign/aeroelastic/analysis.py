@@ -20,6 +20,7 @@ from ..structure.assembly import assemble
 from ..structure.modes import ModalResult, modal_analysis
 from .flutter import FlutterResult, flutter_search
 from .stability import ModalStructure, QuasiSteady, polish, search, with_stability
+from .sweep_steps import DEFORMED_STRIDE
 from .unsteady_analysis import AERODYNAMICS, unsteady_flutter
 from .unsteady_settings import UnsteadySettings
 from .deformed import deformed_coefficients
@@ -97,9 +98,6 @@ class FlutterSettings:
 
 
 SYMMETRIES = ("all", "antisymmetric", "symmetric")
-# a deformed sweep solves an equilibrium at every speed it visits: every 4th grid speed while
-# every branch is well damped, every one near zero damping (:func:`.sweep_steps.next_step`)
-DEFORMED_STRIDE = 4
 
 
 def _kept_modes(modes: ModalResult, condition: FlightCondition, symmetry: str) -> np.ndarray:

@@ -25,10 +25,10 @@ from .divergence import divergence_mode
 from .flutter import FlutterResult, NoEquilibrium, Stability, StaticDivergence
 from .messages import describe
 from .onset import branch_names, extended_below, neutral_unstable
-from .pk_roots import (LEAD_IN, MIN_STEP, NEUTRAL, SWEEP_TOLERANCE, BranchRoot,
+from .pk_roots import (HEAVY_DAMPING, LEAD_IN, MIN_STEP, NEUTRAL, SWEEP_TOLERANCE, BranchRoot,
                        PencilMatrices, bisected, branch_roots, continuation_lost,
                        frozen_crossing, growth_of, growths_of, separated, structural_vectors)
-from .sweep_steps import matched_crossing
+from .sweep_steps import dropped, matched_crossing, next_step
 
 def _matched(matrices, forces_at, density: float, low: float, high: float,
              at_high: list[BranchRoot], crossing: list[int], tolerance: float
@@ -54,7 +54,7 @@ def pk_flutter(structure, forces, density: float, speeds: np.ndarray,
                labels: list[str] | None = None, tolerance: float = 1e-6,
                minimum_frequency_hz: float = 1e-3,
                static_solves: Callable[[], int] | None = None,
-               past_crossing: bool = True) -> FlutterResult:
+               past_crossing: bool = True, stride: int = 1) -> FlutterResult:
     """p-k sweep over ``speeds`` [m/s] (increasing, > 0) with ``forces`` (``.at(kappa)``,
     ``.wavenumber_max``) on the coordinates of ``structure`` (mass, damping, stiffness,
     omega, zeta); the V-g table, the critical speed and its :class:`Stability`.
@@ -63,7 +63,10 @@ def pk_flutter(structure, forces, density: float, speeds: np.ndarray,
     the equilibrium at each speed), which raises :class:`.flutter.StaticDivergence` where no
     stable equilibrium exists: the sweep stops there and reports the divergence.
     ``past_crossing=False`` stops the sweep at the first grid speed with an unstable branch
-    (no divergence looked for above it), as :func:`.flutter.flutter_search` does."""
+    (no divergence looked for above it), as :func:`.flutter.flutter_search` does; ``stride``
+    visits every ``stride``-th grid speed while every kept branch is well damped, with the
+    state-space sweep's rules (:func:`.sweep_steps.next_step`, :func:`.sweep_steps.dropped`):
+    where each speed costs a static equilibrium."""
     forces_at = forces if callable(forces) else (lambda speed: forces)
     speeds = np.asarray(speeds, dtype=float)
     requested_first = float(speeds[0])
@@ -119,6 +122,9 @@ def pk_flutter(structure, forces, density: float, speeds: np.ndarray,
     stopped = None
     divergence_speed = None
     queue = [float(u) for u in speeds]
+    grid = set(queue)
+    last = None        # (ratios, step, skipped grid speeds) at the last grid speed visited
+    fine_until = -np.inf
     while queue:
         speed = queue[0]
         try:
@@ -144,9 +150,26 @@ def pk_flutter(structure, forces, density: float, speeds: np.ndarray,
             guesses = previous
             starts = np.array([r.state for r in history[-1][1]])
             continue
+        # the kept branches' damping ratios, a heavily damped one's (an estimate that
+        # wanders) held at HEAVY_DAMPING: the stride's rules watch the branches near flutter
+        ratios = np.minimum([-r.p.real / max(abs(r.p), 1e-300) for r in roots],
+                            HEAVY_DAMPING)[keep]
+        if last is not None and last[2] and speed in grid and dropped(ratios, last[0]):
+            # a branch lost much of its damping over the stride, where a hump may hide: the
+            # stride's grid speeds are visited after all (as the state-space sweep does)
+            queue[0:0] = last[2]
+            fine_until, last = speed, (last[0], 1, [])
+            guesses = previous
+            starts = np.array([r.state for r in history[-1][1]])
+            continue
         queue.pop(0)
         converged &= all(r.converged for r in roots)
         history.append((speed, roots))
+        if speed in grid:
+            step = 1 if speed < fine_until else next_step(
+                ratios, None if last is None else (0, last[0], last[1]), stride)
+            skipped = [queue.pop(0) for _ in range(min(step - 1, max(len(queue) - 1, 0)))]
+            last = (ratios, step, skipped)
         # the next speed's guesses extrapolated along each branch (fewer iterations)
         guesses = np.array([r.p for r in roots])
         starts = np.array([r.state for r in roots])

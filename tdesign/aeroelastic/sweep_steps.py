@@ -21,6 +21,9 @@ AeroAt = Callable[[float], tuple[np.ndarray, np.ndarray]]
 GUARD_DAMPING = 0.005   # damping ratio below which a strided sweep visits every grid speed
 DROP = 0.75     # a branch left with less than this of its damping ratio within a stride
 MATCH_STEPS = 6     # secant steps of the matched point before Brent's method takes over
+# a deformed sweep solves an equilibrium at every speed it visits: every 4th grid speed while
+# every branch is well damped, every one near zero damping (:func:`next_step`), on both engines
+DEFORMED_STRIDE = 4
 
 
 def next_step(ratios: np.ndarray, last: tuple[int, np.ndarray, int] | None, stride: int) -> int:

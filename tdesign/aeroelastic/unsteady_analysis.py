@@ -23,6 +23,7 @@ from .flutter import FlutterResult
 from .pk import pk_flutter
 from .rational import RationalForces, roger_fit
 from .stability import ModalStructure, polish
+from .sweep_steps import DEFORMED_STRIDE
 from .unsteady_settings import UnsteadySettings
 
 AERODYNAMICS = ("quasi_steady", "unsteady")
@@ -147,9 +148,11 @@ def _pk_sweep(model, condition, settings, unsteady: UnsteadySettings, modes, kep
     else:
         forces_at = forces
         fit = checked_fit(forces, unsteady, extended)   # before the sweep: bad input
+    strided = settings.deformed and not settings.full_sweep   # each speed an equilibrium
     result = pk_flutter(structure, forces_at, settings.density, settings.speeds(), labels,
                         settings.tolerance, static_solves=lambda: len(solved),
-                        past_crossing=settings.full_sweep or not settings.deformed)
+                        past_crossing=settings.full_sweep or not settings.deformed,
+                        stride=DEFORMED_STRIDE if strided else 1)
     if settings.deformed:      # the approximation of the flutter equilibrium's table
         fit = checked_fit(forces_at(result.flutter_speed) if result.flutter_speed
                           else forces, unsteady, extended)
