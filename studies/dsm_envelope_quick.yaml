@@ -14,7 +14,7 @@ settings:
   symmetry: antisymmetric
   n_speeds: 40
   n_modes: 32
-  mesh_refinement: 4   # the converged lattice (README, "The T-junction")
+  mesh_refinement: 4   # the converged lattice (docs/guide.md, "The T-junction")
 executor:
   kind: local
   workers: 2

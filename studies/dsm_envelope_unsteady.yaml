@@ -1,7 +1,7 @@
 # Quasi-steady and unsteady aerodynamics side by side (issue 18): the reference T-tail's
 # antisymmetric flutter along alpha at phi_st = 0 and along phi_st at alpha = 0, with the
 # paper's (full) and the classical linearisation; the unsteady forces are the doublet lattice
-# on the same panels plus the load terms (README, "Unsteady aerodynamics").  The report
+# on the same panels plus the load terms (docs/guide.md, "Unsteady aerodynamics").  The report
 # compares the two case by case and says whether the angle effects keep their size.  On the
 # model's own lattice: the doublet lattice's table costs 2 s a setting there, 36 s on x2.
 name: dsm_envelope_unsteady

@@ -15,7 +15,7 @@ analysis:
   alpha_deg: [-4.0, 0.0, 4.0]
   phi_st_deg: [-6.0, 0.0, 6.0]
   # trust-constr is available too; on these 8 variables it needs several hundred evaluations
-  # and stops short of the optimum within its budget (see the README's benchmarks)
+  # and stops short of the optimum within its budget (see the benchmarks in docs/guide.md)
   drivers: [slsqp, scp]
   # every branch damped at least 0.009 (structural 0.01) at 12 speeds up to V_D
   damping_margin: 0.009

@@ -16,7 +16,7 @@ analysis:
   alpha_deg: [-4.0, 0.0, 4.0]
   phi_st_deg: [-6.0, 0.0, 6.0]
   # trust-constr is available too; on these 8 variables it needs several hundred evaluations
-  # and stops short of the optimum within its budget (see the README's benchmarks)
+  # and stops short of the optimum within its budget (see the benchmarks in docs/guide.md)
   drivers: [slsqp, ipopt, scp]
   deformed_drivers: [slsqp]
   basis_updates: 12

@@ -1,4 +1,4 @@
-"""A new analysis kind is one module and one registry entry: the README's example kind,
+"""A new analysis kind is one module and one registry entry: the guide's example kind,
 registered at run time, runs as a study and agrees with the ``modes`` kind."""
 
 from __future__ import annotations
@@ -21,8 +21,8 @@ MODEL = ROOT / "studies" / "models" / "dsm_ttail.yaml"
 
 
 def _example_module(tmp_path: Path):
-    readme = (ROOT / "README.md").read_text()
-    code = re.search(r"<!-- example kind -->\n```python\n(.*?)```", readme, re.S).group(1)
+    guide = (ROOT / "docs" / "guide.md").read_text()
+    code = re.search(r"<!-- example kind -->\n```python\n(.*?)```", guide, re.S).group(1)
     path = tmp_path / "mass_kind.py"
     path.write_text(code)
     spec = importlib.util.spec_from_file_location("mass_kind", path)

@@ -1,4 +1,5 @@
-"""Every field of the model and study schemas is documented in the README."""
+"""Every field of the model and study schemas is documented (the README or docs/guide.md),
+every verification row names tests that exist, and the README's example runs."""
 
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ from tdesign.analyses import KINDS
 from tdesign.study.study_file import StudySpec
 
 README = (Path(__file__).parents[1] / "README.md").read_text()
+GUIDE = (Path(__file__).parents[1] / "docs" / "guide.md").read_text()
 
 
 def _field_names(model: type[BaseModel]) -> set[str]:
@@ -26,11 +28,11 @@ def _field_names(model: type[BaseModel]) -> set[str]:
     return names
 
 
-def test_every_schema_field_is_in_the_readme():
+def test_every_schema_field_is_documented():
     fields = _field_names(ModelSpec) | _field_names(StudySpec)
     for kind in KINDS.values():      # the analysis union: every registered kind's schema
         fields |= _field_names(kind.schema)
-    missing = sorted(name for name in fields if f"{name}" not in README)
+    missing = sorted(name for name in fields if f"{name}" not in README + GUIDE)
     assert not missing, missing
     assert "leading_edge_m" in fields and "vortex_core_fraction" in fields
     assert "repair_rounds" in fields and "guided_damping" in fields

@@ -29,7 +29,7 @@ ANGLES = (-1.0, -0.5, 0.0, 0.5, 1.0)
 CALIBRATED_HZ = (0.9250, 1.458, 3.070, 7.443, 8.907, 12.21,
                  1.827, 2.620, 4.517, 10.37, 11.19, 11.96, 10.19, 19.21, 18.43)
 # the envelope's lattice: every panel count of the model file times four (converged: see
-# tests/test_junction.py and README, "The T-junction")
+# tests/test_junction.py and docs/guide.md, "The T-junction")
 ENVELOPE_REFINEMENT = 4.0
 
 

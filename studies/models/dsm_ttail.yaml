@@ -49,7 +49,7 @@ surfaces:
       angle_deg: 0.0
 junctions:
 # The fin's tip follows the stabilizer's root chord at every setting (the fairing): the
-# lattice stays watertight as the stabilizer turns (README, "The T-junction").
+# lattice stays watertight as the stabilizer turns (docs/guide.md, "The T-junction").
 - surface: fin
   edge: tip
   meets: stabilizer

@@ -26,7 +26,7 @@
 # times apart), most of its mass sits at mid-span, fin and junction are heavier.  From the
 # original guesses the calibration's outcome hung on the smallest change of its inputs (15 of
 # 15 frequencies within 5 % in one run, 7 of 15 after a change of 1e-7 in one input); from
-# these it ends within 5 % whatever the settings or a perturbation of the start (README).
+# these it ends within 5 % whatever the settings or a perturbation of the start (docs/guide.md).
 name: dsm_ttail_sections
 description: 'representative T-tail DSM with explicit spar sections: the starting point of the calibration'
 reference:
@@ -60,7 +60,7 @@ surfaces:
     angle_deg: 0.0
 junctions:
 # The fin's tip follows the stabilizer's root chord at every setting (the fairing): the
-# lattice stays watertight as the stabilizer turns (README, "The T-junction").
+# lattice stays watertight as the stabilizer turns (docs/guide.md, "The T-junction").
 - surface: fin
   edge: tip
   meets: stabilizer

@@ -5,7 +5,7 @@
 # spars on the 40 % chord lines and the hinge lines (70 % chord), one rigid section per node
 # (CG at 45 % of the chord, controls at 40 % of their own chord), masses and spar sizes
 # representative, not calibrated.  Elevators start at 5 % of the half-span, outboard of the fin
-# fairing (see README, "The T-junction").
+# fairing (see docs/guide.md, "The T-junction").
 name: ttail_b
 description: second coplanar T-tail (fin LE sweep 25 deg, taper 0.64; stabilizer LE sweep 20 deg, taper
   0.6), rectangular spars, for the junction convergence checks

@@ -1,7 +1,7 @@
 """The model YAML file: schema (pydantic), documentation of every field, and loading.
 
 SI units throughout; angles in degrees with a ``_deg`` suffix.  Unknown fields are errors.
-The field reference in the README is generated from the ``description`` texts below.
+The field reference in docs/guide.md is generated from the ``description`` texts below.
 """
 
 from __future__ import annotations

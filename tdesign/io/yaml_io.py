@@ -171,7 +171,7 @@ def _data_path(data: Any, loc: tuple) -> FieldPath:
 def _message(detail: dict) -> str:
     kind = detail.get("type", "")
     if kind == "extra_forbidden":
-        return "unknown field (check the spelling; the field reference is in the README)"
+        return "unknown field (check the spelling; the field reference is in docs/guide.md)"
     if kind == "missing":
         return "required field is missing"
     message = detail.get("msg", "invalid value")
