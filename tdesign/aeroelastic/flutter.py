@@ -290,7 +290,7 @@ def flutter_search(omega: np.ndarray, zeta: np.ndarray | float, aero_at: AeroAt,
                       root_values(omega, zeta, *aero_at(speed)))
         except StaticDivergence:
             return True
-        return _unstable(values[keep] if aside.any() else values)
+        return _unstable(values[keep])
 
     speeds = extended_below(speeds, unstable_kept)
 

@@ -25,9 +25,10 @@ from .divergence import divergence_mode
 from .flutter import FlutterResult, NoEquilibrium, Stability, StaticDivergence
 from .messages import describe
 from .onset import branch_names, extended_below, neutral_unstable
+from .onset import growth as root_growths
 from .pk_roots import (HEAVY_DAMPING, LEAD_IN, MIN_STEP, NEUTRAL, SWEEP_TOLERANCE, BranchRoot,
                        PencilMatrices, bisected, branch_roots, continuation_lost,
-                       frozen_crossing, growth_of, growths_of, separated, structural_vectors)
+                       frozen_crossing, growth_of, separated, structural_vectors)
 from .sweep_steps import dropped, matched_crossing, next_step
 
 def _matched(matrices, forces_at, density: float, low: float, high: float,
@@ -104,7 +105,7 @@ def pk_flutter(structure, forces, density: float, speeds: np.ndarray,
         if fixed_divergence is not None and speed >= fixed_divergence[0]:
             return True
         try:
-            return bool(np.any(growths_of(from_structure(speed))[keep] > 0.0))
+            return bool(np.any(root_growths(from_structure(speed))[keep] > 0.0))
         except StaticDivergence:
             return True
 

@@ -39,11 +39,6 @@ def growth_of(p: complex) -> float:
     return p.real - 1e-9 * abs(p)
 
 
-def growths_of(p: np.ndarray) -> np.ndarray:
-    """:func:`growth_of` of each root of ``p`` (m,)."""
-    return p.real - 1e-9 * np.abs(p)
-
-
 @dataclass(frozen=True)
 class PencilMatrices:
     """The structure's matrices and ``M^-1``, formed once per sweep."""
